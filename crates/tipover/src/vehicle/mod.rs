@@ -1,0 +1,313 @@
+//! Vehicle models (SPEC section 3): parameters as given ("specs"), checked
+//! once into vehicles that the rest of the library can rely on.
+//!
+//! Field paths in errors (`front_axle.track_m`) are the spec structs' field
+//! paths, which are also the vehicle file's keys (angles there in degrees:
+//! `max_steer_rad` is written `max_steer_deg`).
+
+mod articulated;
+mod conventional;
+
+pub use articulated::{Articulated, ArticulatedSpec, HalfSpec};
+pub use conventional::{AxleSpec, Conventional, ConventionalSpec, FrontAxleSpec, WheelSteer};
+
+use crate::stability::StabilityError;
+use crate::stance::{Pose, Stance};
+
+/// Position of a centre of gravity in a body frame, m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CgSpec {
+    /// Forward of the frame's origin, m.
+    pub forward_m: f64,
+    /// To the left of the frame's origin, m.
+    pub left_m: f64,
+    /// Above the ground, m.
+    pub height_m: f64,
+}
+
+/// What is wrong with a field.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum Problem {
+    /// NaN or infinite.
+    #[error("must be a finite number")]
+    NotFinite,
+    /// Zero or negative where only a positive value makes sense.
+    #[error("must be greater than zero")]
+    NotPositive,
+    /// Negative where zero is allowed.
+    #[error("must not be negative")]
+    Negative,
+    /// The centre of gravity at or below the ground.
+    #[error("the centre of gravity must be above the ground (height greater than zero)")]
+    CgNotAboveGround,
+    /// A steering or articulation limit outside (0, 90) degrees.
+    #[error("must be strictly between 0 and 90 degrees")]
+    AngleOutOfRange,
+    /// A tyre as wide as the track or wider: the two tyres of the axle overlap.
+    #[error("the tyre width must be smaller than the track, or the axle's two tyres overlap")]
+    TyresOverlap,
+    /// A kingpin offset that puts the kingpin at or beyond the axle centre.
+    #[error("the kingpin offset must be smaller than half the front track")]
+    KingpinBeyondCentre,
+    /// The centre of gravity outside the support polygon in some steering
+    /// position: the vehicle would tip over on level ground.
+    #[error("the centre of gravity lies outside the support polygon ({0}): the vehicle would tip over on level ground")]
+    CgOutsideSupport(&'static str),
+}
+
+/// A vehicle parameter that cannot describe a real vehicle.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+#[error("`{field}` = {value}: {problem}")]
+pub struct VehicleError {
+    /// Field path in the spec (and in the vehicle file).
+    pub field: &'static str,
+    /// The value given, SI.
+    pub value: f64,
+    /// What is wrong.
+    pub problem: Problem,
+}
+
+/// Why a steering state or turn cannot be had.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum KinematicsError {
+    /// The radius is NaN, infinite or zero.
+    #[error("turn radius {radius_m} m must be a finite number other than zero")]
+    RadiusNotFinite {
+        /// The radius given, m.
+        radius_m: f64,
+    },
+    /// The radius is below what the steering or articulation limit allows.
+    #[error("turn radius {radius_m} m is below this vehicle's minimum turning radius of {min_radius_m:.3} m (at its steering or articulation limit)")]
+    RadiusBelowMinimum {
+        /// The radius asked for (magnitude), m.
+        radius_m: f64,
+        /// The smallest radius the vehicle can turn on, m.
+        min_radius_m: f64,
+    },
+    /// A steering or articulation angle beyond the vehicle's limit.
+    #[error(
+        "steering or articulation angle {angle_rad} rad is beyond the limit of {limit_rad} rad"
+    )]
+    AngleBeyondLimit {
+        /// The angle given, rad.
+        angle_rad: f64,
+        /// The limit, rad.
+        limit_rad: f64,
+    },
+    /// The pose has a NaN or infinite coordinate.
+    #[error("the vehicle's position or heading is not finite")]
+    PoseNotFinite,
+    /// Wheel steering given to an articulated vehicle or articulation to a conventional one.
+    #[error("the steering given does not fit the vehicle's kind (wheel steering for a conventional tractor, articulation for an articulated one)")]
+    KindMismatch,
+}
+
+/// The steering state of a vehicle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Steering {
+    /// Front wheel steering angles of a conventional tractor.
+    Wheels(WheelSteer),
+    /// Articulation angle of an articulated tractor, rad, positive with the
+    /// front half turned left of the rear.
+    Articulation {
+        /// Angle, rad.
+        angle_rad: f64,
+    },
+}
+
+/// A checked vehicle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Vehicle {
+    /// Rigid chassis, steered front wheels.
+    Conventional(Conventional),
+    /// Two half-frames joined by a steering joint.
+    Articulated(Articulated),
+}
+
+impl Vehicle {
+    /// Check a conventional tractor's parameters.
+    pub fn conventional(spec: ConventionalSpec) -> Result<Self, VehicleError> {
+        Conventional::new(spec).map(Vehicle::Conventional)
+    }
+
+    /// Check an articulated tractor's parameters.
+    pub fn articulated(spec: ArticulatedSpec) -> Result<Self, VehicleError> {
+        Articulated::new(spec).map(Vehicle::Articulated)
+    }
+
+    /// `"conventional"` or `"articulated"`.
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Vehicle::Conventional(_) => "conventional",
+            Vehicle::Articulated(_) => "articulated",
+        }
+    }
+
+    /// Total mass, kg.
+    pub fn mass_kg(&self) -> f64 {
+        match self {
+            Vehicle::Conventional(v) => v.spec().mass_kg,
+            Vehicle::Articulated(v) => v.spec().front.mass_kg + v.spec().rear.mass_kg,
+        }
+    }
+
+    /// Smallest radius of the rear axle centre's path, m.
+    pub fn min_turn_radius_m(&self) -> f64 {
+        match self {
+            Vehicle::Conventional(v) => v.min_turn_radius_m(),
+            Vehicle::Articulated(v) => v.min_turn_radius_m(),
+        }
+    }
+
+    /// Steering for steady turning without slip with the rear axle centre on a
+    /// circle of radius `radius_m` (SPEC section 4); positive turns left,
+    /// negative right.
+    pub fn steady_turn(&self, radius_m: f64) -> Result<Steering, KinematicsError> {
+        match self {
+            Vehicle::Conventional(v) => v.steer_for_turn(radius_m).map(Steering::Wheels),
+            Vehicle::Articulated(v) => v
+                .articulation_for_turn(radius_m)
+                .map(|angle_rad| Steering::Articulation { angle_rad }),
+        }
+    }
+
+    /// Steering straight ahead.
+    pub fn straight(&self) -> Steering {
+        match self {
+            Vehicle::Conventional(_) => Steering::Wheels(WheelSteer::STRAIGHT),
+            Vehicle::Articulated(_) => Steering::Articulation { angle_rad: 0.0 },
+        }
+    }
+
+    /// The vehicle placed at `pose` with `steering`.
+    pub fn stance(&self, pose: Pose, steering: Steering) -> Result<Stance, KinematicsError> {
+        match (self, steering) {
+            (Vehicle::Conventional(v), Steering::Wheels(s)) => v.stance(pose, s),
+            (Vehicle::Articulated(v), Steering::Articulation { angle_rad }) => {
+                v.stance(pose, angle_rad)
+            }
+            _ => Err(KinematicsError::KindMismatch),
+        }
+    }
+
+    /// Standing straight at the origin, heading along X.
+    pub fn stance_straight(&self) -> Stance {
+        match self {
+            Vehicle::Conventional(v) => v.stance_unchecked(Pose::ORIGIN, WheelSteer::STRAIGHT),
+            Vehicle::Articulated(v) => v.stance_unchecked(Pose::ORIGIN, 0.0),
+        }
+    }
+}
+
+pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(VehicleError {
+            field,
+            value,
+            problem: Problem::NotFinite,
+        })
+    }
+}
+
+pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(VehicleError {
+            field,
+            value,
+            problem: Problem::NotPositive,
+        })
+    }
+}
+
+pub(crate) fn cg_height(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    finite(field, value)?;
+    if value > 0.0 {
+        Ok(value)
+    } else {
+        Err(VehicleError {
+            field,
+            value,
+            problem: Problem::CgNotAboveGround,
+        })
+    }
+}
+
+pub(crate) fn limit_angle(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    finite(field, value)?;
+    if value > 0.0 && value < core::f64::consts::FRAC_PI_2 {
+        Ok(value)
+    } else {
+        Err(VehicleError {
+            field,
+            value,
+            problem: Problem::AngleOutOfRange,
+        })
+    }
+}
+
+pub(crate) fn axle(
+    track_field: &'static str,
+    tyre_field: &'static str,
+    axle: &AxleSpec,
+) -> Result<(), VehicleError> {
+    positive(track_field, axle.track_m)?;
+    positive(tyre_field, axle.tyre_width_m)?;
+    if axle.tyre_width_m >= axle.track_m {
+        return Err(VehicleError {
+            field: tyre_field,
+            value: axle.tyre_width_m,
+            problem: Problem::TyresOverlap,
+        });
+    }
+    Ok(())
+}
+
+/// The centre of gravity's foot must be inside the support polygon.
+pub(crate) fn cg_inside(
+    stance: &Stance,
+    cg_field: &'static str,
+    value: f64,
+    position: &'static str,
+) -> Result<(), VehicleError> {
+    let outside = match crate::support_polygon::SupportPolygon::from_contacts(&stance.contacts) {
+        Ok(p) => p.depth_m(stance.cg_m.truncate()) <= 0.0,
+        Err(_) => true,
+    };
+    if outside {
+        Err(VehicleError {
+            field: cg_field,
+            value,
+            problem: Problem::CgOutsideSupport(position),
+        })
+    } else {
+        Ok(())
+    }
+}
+
+impl From<KinematicsError> for StabilityOrKinematics {
+    fn from(e: KinematicsError) -> Self {
+        StabilityOrKinematics::Kinematics(e)
+    }
+}
+
+impl From<StabilityError> for StabilityOrKinematics {
+    fn from(e: StabilityError) -> Self {
+        StabilityOrKinematics::Stability(e)
+    }
+}
+
+/// Either error of placing and evaluating a vehicle.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum StabilityOrKinematics {
+    /// Placing failed.
+    #[error(transparent)]
+    Kinematics(KinematicsError),
+    /// Evaluating failed.
+    #[error(transparent)]
+    Stability(StabilityError),
+}
