@@ -50,6 +50,25 @@ impl CircleSetup {
         })
     }
 
+    /// The vehicle on a circle of radius `radius_m` with a steering of the
+    /// caller's choice (the paper construction's articulation, say), checked
+    /// against the vehicle's limits.
+    pub fn with_steering(
+        vehicle: &Vehicle,
+        radius_m: f64,
+        steering: Steering,
+    ) -> Result<Self, KinematicsError> {
+        if !(radius_m > 0.0 && radius_m.is_finite()) {
+            return Err(KinematicsError::RadiusNotFinite { radius_m });
+        }
+        vehicle.stance(Pose::ORIGIN, steering)?;
+        Ok(Self {
+            vehicle: *vehicle,
+            radius_m,
+            steering,
+        })
+    }
+
     /// The vehicle.
     pub fn vehicle(&self) -> &Vehicle {
         &self.vehicle

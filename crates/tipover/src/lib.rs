@@ -40,6 +40,8 @@
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
 pub mod circle;
+#[cfg(feature = "file")]
+pub mod file;
 pub mod ground;
 mod math;
 pub mod mazzetto2013;

@@ -1,0 +1,247 @@
+//! `tipover circle`: the tractor driven round a circle on a slope, swept over
+//! slope and angular position.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+use tipover::circle::CircleSetup;
+use tipover::paper_index::PaperSetup;
+use tipover::stability::Stability;
+use tipover::vehicle::{Steering, Vehicle};
+
+use crate::output::{self, num, round};
+use crate::range::Sweep;
+use crate::vehicle_io;
+
+/// Stability around a circle of radius R on a plane of slope A, for each
+/// slope and angular position.
+///
+/// The rear axle centre runs anticlockwise on the circle; phi is its angular
+/// position, 0 at (r, 0), 90 degrees at the lowest point of the circle and 270
+/// at the highest. Output columns: slope_deg, phi_deg, si_roll and si_pitch
+/// (percent: 100 on level ground, 0 at tipping), roll_margin_deg and
+/// pitch_margin_deg (the tilt margins: how far the effective gravity must turn
+/// about the weakest edge to tip, degrees), roll_edge and pitch_edge (which
+/// edge), and the steering used: steer_left_deg and steer_right_deg (front
+/// wheels, conventional) and articulation_deg (articulated), positive left.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Vehicle file (TOML; see vehicles/README.md).
+    #[arg(long)]
+    vehicle: PathBuf,
+    /// Radius of the rear axle centre's circle, metres.
+    #[arg(long)]
+    radius: f64,
+    /// Slopes, degrees: START:END:STEP (inclusive) or one value; each in [0, 90).
+    #[arg(long)]
+    slope: Sweep,
+    /// Angular positions on the circle, degrees: START:END:STEP or one value.
+    #[arg(long)]
+    phi: Sweep,
+    /// Which index: `physical` (the default, SPEC section 6) or `paper`, the
+    /// publication's construction (SPEC section 8). Tilt margins are always the
+    /// physical force-angle margins of the stance the index uses.
+    #[arg(long, value_enum, default_value_t = Index::Physical)]
+    index: Index,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
+    format: TableFormat,
+    /// Write to this file instead of stdout.
+    #[arg(long)]
+    output: Option<PathBuf>,
+}
+
+/// Which stability index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Index {
+    /// The physical index: SI_i = 100 d_i(P) / d_i(P0).
+    Physical,
+    /// The publication's construction.
+    Paper,
+}
+
+/// Formats of a table of rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableFormat {
+    /// Comma-separated values with a header row.
+    Csv,
+    /// One JSON document.
+    Json,
+}
+
+#[derive(Clone, Copy, Debug, Serialize)]
+struct Row {
+    slope_deg: f64,
+    phi_deg: f64,
+    si_roll: f64,
+    si_pitch: f64,
+    roll_margin_deg: f64,
+    pitch_margin_deg: f64,
+    roll_edge: &'static str,
+    pitch_edge: &'static str,
+    steer_left_deg: f64,
+    steer_right_deg: f64,
+    articulation_deg: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct Failure {
+    slope_deg: f64,
+    phi_deg: f64,
+    error: String,
+}
+
+#[derive(Debug, Serialize)]
+struct Document<'a> {
+    vehicle: &'a str,
+    kind: &'static str,
+    index: Index,
+    radius_m: f64,
+    rows: &'a [Row],
+    failed: &'a [Failure],
+}
+
+/// Steering angles for the row, degrees: (left wheel, right wheel, articulation).
+fn steering_deg(s: Steering) -> (f64, f64, f64) {
+    match s {
+        Steering::Wheels(w) => (w.left_rad.to_degrees(), w.right_rad.to_degrees(), 0.0),
+        Steering::Articulation { angle_rad } => (0.0, 0.0, angle_rad.to_degrees()),
+    }
+}
+
+/// Evaluate the sweep: rows for what succeeded, failures for the rest.
+fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
+    let radius_m = args.radius;
+    if !(radius_m.is_finite() && radius_m > 0.0) {
+        bail!("--radius {radius_m}: the radius must be a positive number of metres");
+    }
+    let slopes = args.slope.values();
+    if let Some(bad) = slopes.iter().find(|s| !(0.0..90.0).contains(*s)) {
+        bail!("--slope {bad}: each slope must be at least 0 and below 90 degrees");
+    }
+    let phis = args.phi.values();
+    let (physical, paper) = match args.index {
+        Index::Physical => (CircleSetup::new(vehicle, radius_m)?, None),
+        Index::Paper => {
+            let paper = PaperSetup::new(vehicle, radius_m)?;
+            (
+                CircleSetup::with_steering(vehicle, radius_m, paper.steering())?,
+                Some(paper),
+            )
+        }
+    };
+    let (steer_left_deg, steer_right_deg, articulation_deg) = steering_deg(physical.steering());
+    let mut rows = Vec::with_capacity(slopes.len() * phis.len());
+    let mut failed = Vec::new();
+    for &slope_deg in &slopes {
+        for &phi_deg in &phis {
+            let (slope, phi) = (slope_deg.to_radians(), phi_deg.to_radians());
+            let result = physical
+                .evaluate(slope, phi)
+                .map_err(|e| e.to_string())
+                .and_then(|s: Stability| match &paper {
+                    None => Ok((s.si_roll, s.si_pitch, s)),
+                    Some(p) => p
+                        .evaluate(slope, phi)
+                        .map(|i| (i.si_roll, i.si_pitch, s))
+                        .map_err(|e| e.to_string()),
+                });
+            match result {
+                Ok((si_roll, si_pitch, s)) => rows.push(Row {
+                    slope_deg,
+                    phi_deg,
+                    si_roll,
+                    si_pitch,
+                    roll_margin_deg: s.roll_margin_rad.to_degrees(),
+                    pitch_margin_deg: s.pitch_margin_rad.to_degrees(),
+                    roll_edge: s.roll_edge.name(),
+                    pitch_edge: s.pitch_edge.name(),
+                    steer_left_deg,
+                    steer_right_deg,
+                    articulation_deg,
+                }),
+                Err(error) => failed.push(Failure {
+                    slope_deg,
+                    phi_deg,
+                    error,
+                }),
+            }
+        }
+    }
+    Ok((rows, failed))
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let file = vehicle_io::load(&args.vehicle)?;
+    let (rows, failed) = sweep(&file.vehicle, args)
+        .with_context(|| format!("circle study of {}", args.vehicle.display()))?;
+    let mut out = output::open(args.output.as_deref())?;
+    match args.format {
+        TableFormat::Csv => {
+            writeln!(
+                out,
+                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,steer_left_deg,steer_right_deg,articulation_deg"
+            )?;
+            for r in &rows {
+                writeln!(
+                    out,
+                    "{},{},{},{},{},{},{},{},{},{},{}",
+                    r.slope_deg,
+                    r.phi_deg,
+                    num(r.si_roll, 4),
+                    num(r.si_pitch, 4),
+                    num(r.roll_margin_deg, 4),
+                    num(r.pitch_margin_deg, 4),
+                    r.roll_edge,
+                    r.pitch_edge,
+                    num(r.steer_left_deg, 4),
+                    num(r.steer_right_deg, 4),
+                    num(r.articulation_deg, 4),
+                )?;
+            }
+        }
+        TableFormat::Json => {
+            let rounded: Vec<Row> = rows
+                .iter()
+                .map(|r| Row {
+                    si_roll: round(r.si_roll, 6),
+                    si_pitch: round(r.si_pitch, 6),
+                    roll_margin_deg: round(r.roll_margin_deg, 6),
+                    pitch_margin_deg: round(r.pitch_margin_deg, 6),
+                    steer_left_deg: round(r.steer_left_deg, 6),
+                    steer_right_deg: round(r.steer_right_deg, 6),
+                    articulation_deg: round(r.articulation_deg, 6),
+                    ..*r
+                })
+                .collect();
+            let doc = Document {
+                vehicle: &file.name,
+                kind: file.vehicle.kind_name(),
+                index: args.index,
+                radius_m: args.radius,
+                rows: &rounded,
+                failed: &failed,
+            };
+            serde_json::to_writer_pretty(&mut out, &doc)?;
+            writeln!(out)?;
+        }
+    }
+    out.flush()?;
+    if !failed.is_empty() {
+        for f in &failed {
+            eprintln!(
+                "warning: slope {} deg, phi {} deg: {}",
+                f.slope_deg, f.phi_deg, f.error
+            );
+        }
+        bail!(
+            "{} of {} points failed",
+            failed.len(),
+            failed.len() + rows.len()
+        );
+    }
+    Ok(())
+}

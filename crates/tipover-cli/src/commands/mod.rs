@@ -1,0 +1,5 @@
+//! One module a subcommand.
+
+pub mod circle;
+pub mod paper;
+pub mod tilt;

@@ -1,0 +1,165 @@
+//! `tipover tilt`: static overturn angle for each heading (the stability map).
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+use tipover::overturn::{map_minima, static_overturn, Overturn};
+
+use crate::output::{self, num, round, Format};
+use crate::vehicle_io;
+
+/// The static overturn angle for each heading: the slope of a plane on which
+/// the vehicle, standing straight, tips over, and the edge it tips about.
+///
+/// Heading is measured from uphill to the vehicle's nose, anticlockwise seen
+/// from above, in degrees: 0 nose uphill, 90 left side downhill, 180 nose
+/// downhill, 270 right side downhill. Angles in degrees. The lateral and
+/// longitudinal minima are exact (the weakest edge facing straight downhill),
+/// not read off the sampled headings.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Vehicle file (TOML; see vehicles/README.md).
+    #[arg(long)]
+    vehicle: PathBuf,
+    /// Step between headings, degrees, in (0, 360].
+    #[arg(long, default_value_t = 5.0)]
+    heading_step: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    format: Format,
+    /// Write to this file instead of stdout.
+    #[arg(long)]
+    output: Option<PathBuf>,
+}
+
+#[derive(Debug, Serialize)]
+struct Point {
+    heading_deg: f64,
+    overturn_deg: f64,
+    edge: &'static str,
+}
+
+#[derive(Debug, Serialize)]
+struct Minimum {
+    overturn_deg: f64,
+    heading_deg: f64,
+    edge: &'static str,
+}
+
+#[derive(Debug, Serialize)]
+struct Minima {
+    lateral: Minimum,
+    longitudinal: Minimum,
+}
+
+#[derive(Debug, Serialize)]
+struct Document<'a> {
+    vehicle: &'a str,
+    kind: &'static str,
+    map: Vec<Point>,
+    minima: Minima,
+}
+
+fn point(heading_deg: f64, o: Overturn) -> Point {
+    Point {
+        heading_deg,
+        overturn_deg: o.angle_rad.to_degrees(),
+        edge: o.edge.name(),
+    }
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let step = args.heading_step;
+    if !(step > 0.0 && step <= 360.0) {
+        bail!("--heading-step {step}: the step must be above 0 and at most 360 degrees");
+    }
+    let file = vehicle_io::load(&args.vehicle)?;
+    let stance = file.vehicle.stance_straight();
+    let n = (360.0 / step - 1e-9).ceil() as usize;
+    let map = (0..n)
+        .map(|i| {
+            let h = i as f64 * step;
+            static_overturn(&stance, h.to_radians()).map(|o| point(h, o))
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .with_context(|| format!("stability map of {}", args.vehicle.display()))?;
+    let m = map_minima(&stance)?;
+    let minima = Minima {
+        lateral: Minimum {
+            overturn_deg: m.lateral.angle_rad.to_degrees(),
+            heading_deg: m.lateral_heading_rad.to_degrees(),
+            edge: m.lateral.edge.name(),
+        },
+        longitudinal: Minimum {
+            overturn_deg: m.longitudinal.angle_rad.to_degrees(),
+            heading_deg: m.longitudinal_heading_rad.to_degrees(),
+            edge: m.longitudinal.edge.name(),
+        },
+    };
+    let mut out = output::open(args.output.as_deref())?;
+    match args.format {
+        Format::Csv => {
+            writeln!(out, "heading_deg,overturn_deg,edge")?;
+            for p in &map {
+                writeln!(
+                    out,
+                    "{},{},{}",
+                    p.heading_deg,
+                    num(p.overturn_deg, 4),
+                    p.edge
+                )?;
+            }
+        }
+        Format::Json => {
+            let doc = Document {
+                vehicle: &file.name,
+                kind: file.vehicle.kind_name(),
+                map: map
+                    .into_iter()
+                    .map(|p| Point {
+                        overturn_deg: round(p.overturn_deg, 6),
+                        ..p
+                    })
+                    .collect(),
+                minima,
+            };
+            serde_json::to_writer_pretty(&mut out, &doc)?;
+            writeln!(out)?;
+        }
+        Format::Text => {
+            writeln!(
+                out,
+                "{} ({}): static overturn angle by heading",
+                file.name,
+                file.vehicle.kind_name()
+            )?;
+            writeln!(
+                out,
+                "heading from uphill, anticlockwise: 0 nose uphill, 90 left side downhill\n"
+            )?;
+            writeln!(out, "{:>11} {:>12}  edge", "heading_deg", "overturn_deg")?;
+            for p in &map {
+                writeln!(
+                    out,
+                    "{:>11} {:>12.2}  {}",
+                    p.heading_deg, p.overturn_deg, p.edge
+                )?;
+            }
+            writeln!(out)?;
+            for (what, m) in [
+                ("lateral", &minima.lateral),
+                ("longitudinal", &minima.longitudinal),
+            ] {
+                writeln!(
+                    out,
+                    "{what:<12} minimum: {:.2} deg at heading {:.2} deg, about the {} edge",
+                    m.overturn_deg, m.heading_deg, m.edge
+                )?;
+            }
+        }
+    }
+    out.flush()?;
+    Ok(())
+}

@@ -1,0 +1,48 @@
+//! `tipover`: rollover stability of agricultural tractors on slopes.
+//!
+//! Thin glue over the `tipover` library: arguments, files, output formats and
+//! exit codes (0 ran, 2 error). Degrees and percent live here; the library is SI.
+
+mod commands;
+mod output;
+mod range;
+mod vehicle_io;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Quasi-static rollover stability of conventional and articulated tractors on slopes.
+///
+/// Units at this interface: lengths in metres, angles in degrees, stability
+/// indices in percent (100 on level ground, 0 at tipping), tilt margins in degrees.
+#[derive(Debug, Parser)]
+#[command(name = "tipover", version, about, long_about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    Circle(commands::circle::Args),
+    Paper(commands::paper::Args),
+    Tilt(commands::tilt::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Circle(a) => commands::circle::run(a),
+        Command::Paper(a) => commands::paper::run(a),
+        Command::Tilt(a) => commands::tilt::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if output::is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,335 @@
+//! Vehicle files (TOML), feature `file`: one vehicle a file, `kind =
+//! "conventional"` or `kind = "articulated"`, lengths in metres, masses in
+//! kilograms, angles in degrees. The format is documented field by field in
+//! `vehicles/README.md`.
+//!
+//! Parsing gives a checked [`Vehicle`] or a [`FileError`] that names the
+//! field, the line where it is known and what is wrong. This module reads no
+//! file: it takes the text.
+
+use core::ops::Range;
+use std::string::{String, ToString};
+
+use serde::Deserialize;
+use toml::Spanned;
+
+use crate::vehicle::{
+    ArticulatedSpec, AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, HalfSpec, Vehicle,
+    VehicleError,
+};
+
+/// A vehicle read from a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VehicleFile {
+    /// The `name` field.
+    pub name: String,
+    /// The optional `source` field: where the numbers come from.
+    pub source: Option<String>,
+    /// The checked vehicle.
+    pub vehicle: Vehicle,
+}
+
+/// What is wrong with a vehicle file, and where.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct FileError {
+    /// Line, from 1, where known.
+    pub line: Option<usize>,
+    /// Column, from 1, where known.
+    pub column: Option<usize>,
+    /// Field path (`front_axle.track_m`) where known.
+    pub field: Option<String>,
+    /// What is wrong, for a person.
+    pub message: String,
+    /// The text of the line, where known.
+    pub source_line: Option<String>,
+}
+
+impl core::fmt::Display for FileError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match (self.line, self.column) {
+            (Some(l), Some(c)) => write!(f, "line {l}, column {c}: ")?,
+            (Some(l), None) => write!(f, "line {l}: ")?,
+            _ => {}
+        }
+        f.write_str(&self.message)?;
+        if let (Some(l), Some(text)) = (self.line, &self.source_line) {
+            write!(f, "\n  {l:>4} | {text}")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for FileError {}
+
+/// Read a vehicle from the text of a vehicle file.
+pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
+    #[derive(Deserialize)]
+    struct KindOnly {
+        kind: Option<Spanned<String>>,
+    }
+    let kind: KindOnly = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
+    let Some(kind) = kind.kind else {
+        return Err(FileError {
+            line: None,
+            column: None,
+            field: Some("kind".into()),
+            message: "missing field `kind`: it must be \"conventional\" or \"articulated\"".into(),
+            source_line: None,
+        });
+    };
+    match kind.get_ref().as_str() {
+        "conventional" => {
+            let f: ConventionalFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
+            let vehicle = Vehicle::conventional(f.spec())
+                .map_err(|e| vehicle_error(text, &e, f.span_of(e.field)))?;
+            Ok(VehicleFile {
+                name: f.name,
+                source: f.source,
+                vehicle,
+            })
+        }
+        "articulated" => {
+            let f: ArticulatedFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
+            let vehicle = Vehicle::articulated(f.spec())
+                .map_err(|e| vehicle_error(text, &e, f.span_of(e.field)))?;
+            Ok(VehicleFile {
+                name: f.name,
+                source: f.source,
+                vehicle,
+            })
+        }
+        other => Err(located(
+            text,
+            Some(kind.span()),
+            Some("kind"),
+            format!("`kind` = \"{other}\": it must be \"conventional\" or \"articulated\""),
+        )),
+    }
+}
+
+type Num = Spanned<f64>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CgFile {
+    forward_m: Num,
+    left_m: Num,
+    height_m: Num,
+}
+
+impl CgFile {
+    fn spec(&self) -> CgSpec {
+        CgSpec {
+            forward_m: *self.forward_m.get_ref(),
+            left_m: *self.left_m.get_ref(),
+            height_m: *self.height_m.get_ref(),
+        }
+    }
+    fn span_of(&self, field: &str) -> Option<Range<usize>> {
+        Some(match field {
+            "forward_m" => self.forward_m.span(),
+            "left_m" => self.left_m.span(),
+            "height_m" => self.height_m.span(),
+            _ => return None,
+        })
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AxleFile {
+    track_m: Num,
+    tyre_width_m: Num,
+    kingpin_offset_m: Option<Num>,
+}
+
+impl AxleFile {
+    fn span_of(&self, field: &str) -> Option<Range<usize>> {
+        Some(match field {
+            "track_m" => self.track_m.span(),
+            "tyre_width_m" => self.tyre_width_m.span(),
+            "kingpin_offset_m" => self.kingpin_offset_m.as_ref()?.span(),
+            _ => return None,
+        })
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConventionalFile {
+    #[allow(dead_code)]
+    kind: String,
+    name: String,
+    source: Option<String>,
+    mass_kg: Num,
+    wheelbase_m: Num,
+    max_steer_deg: Num,
+    cg: CgFile,
+    front_axle: AxleFile,
+    rear_axle: RearAxleFile,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RearAxleFile {
+    track_m: Num,
+    tyre_width_m: Num,
+}
+
+impl ConventionalFile {
+    fn spec(&self) -> ConventionalSpec {
+        ConventionalSpec {
+            mass_kg: *self.mass_kg.get_ref(),
+            wheelbase_m: *self.wheelbase_m.get_ref(),
+            max_steer_rad: self.max_steer_deg.get_ref().to_radians(),
+            cg: self.cg.spec(),
+            front_axle: FrontAxleSpec {
+                track_m: *self.front_axle.track_m.get_ref(),
+                tyre_width_m: *self.front_axle.tyre_width_m.get_ref(),
+                kingpin_offset_m: self
+                    .front_axle
+                    .kingpin_offset_m
+                    .as_ref()
+                    .map_or(0.0, |v| *v.get_ref()),
+            },
+            rear_axle: AxleSpec {
+                track_m: *self.rear_axle.track_m.get_ref(),
+                tyre_width_m: *self.rear_axle.tyre_width_m.get_ref(),
+            },
+        }
+    }
+
+    fn span_of(&self, field: &str) -> Option<Range<usize>> {
+        let (head, rest) = field.split_once('.').unwrap_or((field, ""));
+        match head {
+            "mass_kg" => Some(self.mass_kg.span()),
+            "wheelbase_m" => Some(self.wheelbase_m.span()),
+            "max_steer_rad" => Some(self.max_steer_deg.span()),
+            "cg" => self.cg.span_of(rest),
+            "front_axle" => self.front_axle.span_of(rest),
+            "rear_axle" => match rest {
+                "track_m" => Some(self.rear_axle.track_m.span()),
+                "tyre_width_m" => Some(self.rear_axle.tyre_width_m.span()),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct HalfFile {
+    mass_kg: Num,
+    joint_to_axle_m: Num,
+    track_m: Num,
+    tyre_width_m: Num,
+    cg: CgFile,
+}
+
+impl HalfFile {
+    fn spec(&self) -> HalfSpec {
+        HalfSpec {
+            mass_kg: *self.mass_kg.get_ref(),
+            joint_to_axle_m: *self.joint_to_axle_m.get_ref(),
+            track_m: *self.track_m.get_ref(),
+            tyre_width_m: *self.tyre_width_m.get_ref(),
+            cg: self.cg.spec(),
+        }
+    }
+    fn span_of(&self, field: &str) -> Option<Range<usize>> {
+        let (head, rest) = field.split_once('.').unwrap_or((field, ""));
+        Some(match head {
+            "mass_kg" => self.mass_kg.span(),
+            "joint_to_axle_m" => self.joint_to_axle_m.span(),
+            "track_m" => self.track_m.span(),
+            "tyre_width_m" => self.tyre_width_m.span(),
+            "cg" => return self.cg.span_of(rest),
+            _ => return None,
+        })
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ArticulatedFile {
+    #[allow(dead_code)]
+    kind: String,
+    name: String,
+    source: Option<String>,
+    max_articulation_deg: Num,
+    front: HalfFile,
+    rear: HalfFile,
+}
+
+impl ArticulatedFile {
+    fn spec(&self) -> ArticulatedSpec {
+        ArticulatedSpec {
+            front: self.front.spec(),
+            rear: self.rear.spec(),
+            max_articulation_rad: self.max_articulation_deg.get_ref().to_radians(),
+        }
+    }
+    fn span_of(&self, field: &str) -> Option<Range<usize>> {
+        let (head, rest) = field.split_once('.').unwrap_or((field, ""));
+        match head {
+            "max_articulation_rad" => Some(self.max_articulation_deg.span()),
+            "front" => self.front.span_of(rest),
+            "rear" => self.rear.span_of(rest),
+            _ => None,
+        }
+    }
+}
+
+/// The file's name for a spec field: angles are in degrees there.
+fn file_field(spec_field: &str) -> String {
+    match spec_field.strip_suffix("_rad") {
+        Some(stem) => format!("{stem}_deg"),
+        None => spec_field.to_string(),
+    }
+}
+
+fn vehicle_error(text: &str, e: &VehicleError, span: Option<Range<usize>>) -> FileError {
+    let field = file_field(e.field);
+    let value = span
+        .clone()
+        .and_then(|s| text.get(s))
+        .map(str::to_string)
+        .unwrap_or_else(|| e.value.to_string());
+    located(
+        text,
+        span,
+        Some(&field),
+        format!("`{field}` = {value}: {}", e.problem),
+    )
+}
+
+fn toml_error(text: &str, e: &toml::de::Error) -> FileError {
+    located(text, e.span(), None, e.message().trim_end().to_string())
+}
+
+fn located(
+    text: &str,
+    span: Option<Range<usize>>,
+    field: Option<&str>,
+    message: String,
+) -> FileError {
+    let (line, column, source_line) = match span {
+        Some(s) if s.start <= text.len() => {
+            let before = &text[..s.start];
+            let line = before.matches('\n').count() + 1;
+            let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+            let column = before[line_start..].chars().count() + 1;
+            let line_text = text[line_start..].lines().next().unwrap_or("").to_string();
+            (Some(line), Some(column), Some(line_text))
+        }
+        _ => (None, None, None),
+    };
+    FileError {
+        line,
+        column,
+        field: field.map(str::to_string),
+        message,
+        source_line,
+    }
+}
