@@ -8,9 +8,11 @@
 
 use crate::ground::{GroundError, GroundPlane};
 use crate::math::{cos, sin};
-use crate::stability::{evaluate, Stability, StabilityError};
-use crate::stance::{Pose, Stance};
-use crate::vehicle::{KinematicsError, Steering, Vehicle};
+use glam::DVec3;
+
+use crate::stability::{Stability, StabilityError, Support};
+use crate::stance::{Frame2, Pose, Stance};
+use crate::vehicle::{KinematicsError, Steered, Steering, Vehicle};
 
 /// A vehicle set up to run the circle: its steady-turn steering computed once.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -18,6 +20,11 @@ pub struct CircleSetup {
     vehicle: Vehicle,
     radius_m: f64,
     steering: Steering,
+    steered: Steered,
+    /// The support in the rear body's frame (rear axle centre, x forward):
+    /// the stance is rigid, so only gravity's direction in that frame changes
+    /// round the circle.
+    support: Support,
 }
 
 /// Why a point of the circle study has no result.
@@ -38,16 +45,12 @@ impl CircleSetup {
     /// The vehicle on a circle of radius `radius_m` (> 0, anticlockwise),
     /// with steady-turn steering (Ackermann or articulation). A radius below
     /// the vehicle's minimum turning radius is an error that states it.
-    pub fn new(vehicle: &Vehicle, radius_m: f64) -> Result<Self, KinematicsError> {
+    pub fn new(vehicle: &Vehicle, radius_m: f64) -> Result<Self, CircleError> {
         if !(radius_m > 0.0) {
-            return Err(KinematicsError::RadiusNotFinite { radius_m });
+            return Err(KinematicsError::RadiusNotFinite { radius_m }.into());
         }
         let steering = vehicle.steady_turn(radius_m)?;
-        Ok(Self {
-            vehicle: *vehicle,
-            radius_m,
-            steering,
-        })
+        Self::with_steering(vehicle, radius_m, steering)
     }
 
     /// The vehicle on a circle of radius `radius_m` with a steering of the
@@ -57,15 +60,21 @@ impl CircleSetup {
         vehicle: &Vehicle,
         radius_m: f64,
         steering: Steering,
-    ) -> Result<Self, KinematicsError> {
+    ) -> Result<Self, CircleError> {
         if !(radius_m > 0.0 && radius_m.is_finite()) {
-            return Err(KinematicsError::RadiusNotFinite { radius_m });
+            return Err(KinematicsError::RadiusNotFinite { radius_m }.into());
         }
-        vehicle.stance(Pose::ORIGIN, steering)?;
+        let steered = Steered::new(vehicle, steering)?;
+        let body = steered.stance_in(Frame2 {
+            origin: glam::DVec2::ZERO,
+            x: glam::DVec2::X,
+        });
         Ok(Self {
             vehicle: *vehicle,
             radius_m,
             steering,
+            steered,
+            support: Support::new(&body)?,
         })
     }
 
@@ -98,13 +107,42 @@ impl CircleSetup {
 
     /// The vehicle placed at angular position `phi_rad`.
     pub fn stance_at(&self, phi_rad: f64) -> Result<Stance, KinematicsError> {
-        self.vehicle.stance(self.pose_at(phi_rad), self.steering)
+        if !phi_rad.is_finite() {
+            return Err(KinematicsError::PoseNotFinite);
+        }
+        // One sincos places the rear body: position r (cos, sin), heading the
+        // tangent (-sin, cos).
+        let (s, c) = libm::sincos(phi_rad);
+        let frame = Frame2 {
+            origin: glam::DVec2::new(self.radius_m * c, self.radius_m * s),
+            x: glam::DVec2::new(-s, c),
+        };
+        Ok(self.steered.stance_in(frame))
     }
 
-    /// Physical-mode stability at angular position `phi_rad` on slope `slope_rad`.
+    /// The support polygon and centre of gravity in the rear body's frame.
+    pub fn support(&self) -> &Support {
+        &self.support
+    }
+
+    /// Physical-mode stability at angular position `phi_rad` on slope
+    /// `slope_rad`. The same as [`crate::stability::evaluate`] of
+    /// [`Self::stance_at`] under the plane's gravity, computed in the body frame.
     pub fn evaluate(&self, slope_rad: f64, phi_rad: f64) -> Result<Stability, CircleError> {
         let plane = GroundPlane::circle_scenario(slope_rad)?;
-        let stance = self.stance_at(phi_rad)?;
-        Ok(evaluate(&stance, plane.gravity_m_s2())?)
+        if !phi_rad.is_finite() {
+            return Err(KinematicsError::PoseNotFinite.into());
+        }
+        let g = plane.gravity_m_s2();
+        let (s, c) = libm::sincos(phi_rad);
+        // Body axes in plane coordinates: x along the tangent, y toward the centre.
+        let (x, y) = (glam::DVec2::new(-s, c), glam::DVec2::new(-c, -s));
+        let g_xy = g.truncate();
+        let g_body = DVec3::new(g_xy.dot(x), g_xy.dot(y), g.z);
+        let mut result = self.support.evaluate(g_body)?;
+        let p = result.projected_cg_m;
+        result.projected_cg_m =
+            glam::DVec2::new(self.radius_m * c, self.radius_m * s) + x * p.x + y * p.y;
+        Ok(result)
     }
 }

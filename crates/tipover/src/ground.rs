@@ -5,9 +5,9 @@
 //! onto the plane by turning it about its horizontal contour line, so that a
 //! direction's azimuth on the map is its azimuth in plane coordinates.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
-use crate::math::{cos, sin};
+use crate::math::unit;
 use crate::STANDARD_GRAVITY_M_S2;
 
 /// A plane of constant slope.
@@ -15,6 +15,8 @@ use crate::STANDARD_GRAVITY_M_S2;
 pub struct GroundPlane {
     slope_rad: f64,
     downhill_azimuth_rad: f64,
+    /// Unit vector of steepest descent, plane coordinates.
+    downhill: DVec2,
 }
 
 /// A plane that cannot be built.
@@ -49,6 +51,7 @@ impl GroundPlane {
         Ok(Self {
             slope_rad,
             downhill_azimuth_rad,
+            downhill: unit(downhill_azimuth_rad),
         })
     }
 
@@ -57,13 +60,21 @@ impl GroundPlane {
         Self {
             slope_rad: 0.0,
             downhill_azimuth_rad: 0.0,
+            downhill: DVec2::X,
         }
     }
 
     /// The plane of the circle scenario (SPEC section 2): steepest ascent along
     /// -Y, so the downhill azimuth is +90 degrees.
     pub fn circle_scenario(slope_rad: f64) -> Result<Self, GroundError> {
-        Self::new(slope_rad, core::f64::consts::FRAC_PI_2)
+        if !(0.0..core::f64::consts::FRAC_PI_2).contains(&slope_rad) {
+            return Err(GroundError::SlopeOutOfRange { slope_rad });
+        }
+        Ok(Self {
+            slope_rad,
+            downhill_azimuth_rad: core::f64::consts::FRAC_PI_2,
+            downhill: DVec2::Y,
+        })
     }
 
     /// Slope, rad.
@@ -76,15 +87,17 @@ impl GroundPlane {
         self.downhill_azimuth_rad
     }
 
+    /// Unit vector of steepest descent, plane coordinates.
+    pub fn downhill(&self) -> DVec2 {
+        self.downhill
+    }
+
     /// Standard gravity in plane coordinates, m/s^2.
     pub fn gravity_m_s2(&self) -> DVec3 {
         let g = STANDARD_GRAVITY_M_S2;
-        let (s, c) = (sin(self.slope_rad), cos(self.slope_rad));
-        DVec3::new(
-            g * s * cos(self.downhill_azimuth_rad),
-            g * s * sin(self.downhill_azimuth_rad),
-            -g * c,
-        )
+        let (s, c) = libm::sincos(self.slope_rad);
+        let along = self.downhill * (g * s);
+        DVec3::new(along.x, along.y, -g * c)
     }
 }
 

@@ -10,7 +10,7 @@
 use crate::circle::{CircleError, CircleSetup};
 use crate::ground::GroundError;
 use crate::paper_index::{PaperError, PaperSetup};
-use crate::vehicle::{KinematicsError, Vehicle};
+use crate::vehicle::Vehicle;
 
 const fn deg(x: f64) -> f64 {
     x * core::f64::consts::PI / 180.0
@@ -47,9 +47,6 @@ pub enum Table4Error {
     /// Setting up the paper construction failed.
     #[error("paper index: {0}")]
     Paper(#[from] PaperError),
-    /// Setting up the circle failed.
-    #[error("circle: {0}")]
-    Kinematics(#[from] KinematicsError),
     /// A point could not be evaluated.
     #[error("physical index: {0}")]
     Circle(#[from] CircleError),

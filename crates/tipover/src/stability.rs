@@ -5,7 +5,7 @@ use glam::{DVec2, DVec3};
 
 use crate::math::{atan2, cross};
 use crate::stance::Stance;
-use crate::support_polygon::{Edge, PolygonError, SupportPolygon};
+use crate::support_polygon::{Edge, PolygonError, SupportPolygon, MAX_VERTICES};
 
 /// Which side of the vehicle a support-polygon edge is on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -69,16 +69,28 @@ pub struct Stability {
     pub roll_edge: EdgeSide,
     /// The front or rear edge that gives `si_pitch`.
     pub pitch_edge: EdgeSide,
-    /// Smallest tilt margin over the lateral edges, rad.
-    pub roll_margin_rad: f64,
-    /// Smallest tilt margin over the front and rear edges, rad.
-    pub pitch_margin_rad: f64,
+    /// Smallest tilt margin over the lateral edges, as (dot, cross) of the
+    /// angle; [`Stability::roll_margin_rad`] turns it into radians.
+    roll_margin: (f64, f64),
+    /// Same over the front and rear edges.
+    pitch_margin: (f64, f64),
     /// P: where the line through the centre of gravity along the effective
     /// gravity meets the plane, plane coordinates, m.
     pub projected_cg_m: DVec2,
 }
 
 impl Stability {
+    /// Smallest tilt margin over the lateral edges, rad. Computed on demand
+    /// (one atan2), so that a caller who needs only the indices does not pay.
+    pub fn roll_margin_rad(&self) -> f64 {
+        atan2(self.roll_margin.1, self.roll_margin.0)
+    }
+
+    /// Smallest tilt margin over the front and rear edges, rad.
+    pub fn pitch_margin_rad(&self) -> f64 {
+        atan2(self.pitch_margin.1, self.pitch_margin.0)
+    }
+
     /// The smaller of the two indices, percent.
     pub fn si_min(&self) -> f64 {
         self.si_roll.min(self.si_pitch)
@@ -123,60 +135,118 @@ pub enum StabilityError {
 ///
 /// `gravity_m_s2` is the effective gravity in plane coordinates (gravity minus
 /// the acceleration of the centre of gravity); its `z` must be negative.
+/// Builds the support polygon; to evaluate one stance under many gravities,
+/// build a [`Support`] once.
 pub fn evaluate(stance: &Stance, gravity_m_s2: DVec3) -> Result<Stability, StabilityError> {
-    let polygon = SupportPolygon::from_contacts(&stance.contacts)?;
-    evaluate_on(&polygon, stance, gravity_m_s2)
+    Support::new(stance)?.evaluate(gravity_m_s2)
 }
 
-/// [`evaluate`] with a polygon already built from `stance.contacts`.
-pub fn evaluate_on(
-    polygon: &SupportPolygon,
-    stance: &Stance,
-    gravity_m_s2: DVec3,
-) -> Result<Stability, StabilityError> {
-    let g = gravity_m_s2;
-    if !(g.is_finite() && g.z < 0.0) {
-        return Err(StabilityError::GravityNotIntoGround { normal_m_s2: g.z });
-    }
-    let h = stance.cg_m.z;
-    if !(h.is_finite() && h > 0.0) {
-        return Err(StabilityError::CgNotAboveGround { height_m: h });
-    }
-    let p0 = stance.cg_m.truncate();
-    let p = p0 + g.truncate() * (h / -g.z);
+/// One edge of a [`Support`], with what does not change with gravity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SupportEdge {
+    edge: Edge,
+    side: EdgeSide,
+    /// d_i(P0): inward distance of the centre of gravity's foot, m (> 0).
+    d0_m: f64,
+}
 
-    let mut roll = Best::new();
-    let mut pitch = Best::new();
-    for edge in polygon.edges() {
-        let d0 = edge.distance_m(p0);
-        if d0.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
-            return Err(StabilityError::CgOutsideSupport { outside_m: -d0 });
+/// A stance's support polygon with its edges classified and the centre of
+/// gravity's distances to them: everything the indices need that does not
+/// depend on gravity. A rigid stance moved on the plane keeps it, so a sweep
+/// or a monitor builds it once per steering state and evaluates it in the
+/// stance's own frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Support {
+    polygon: SupportPolygon,
+    edges: [SupportEdge; MAX_VERTICES],
+    cg_m: DVec3,
+}
+
+impl Support {
+    /// Build and check: the centre of gravity above the plane and its foot
+    /// strictly inside the polygon, which has lateral and front/rear edges.
+    pub fn new(stance: &Stance) -> Result<Self, StabilityError> {
+        let polygon = SupportPolygon::from_contacts(&stance.contacts)?;
+        let h = stance.cg_m.z;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(StabilityError::CgNotAboveGround { height_m: h });
         }
-        let si = 100.0 * edge.distance_m(p) / d0;
-        let side = EdgeSide::classify(edge.inward, stance.longitudinal);
-        let target = if side.is_lateral() {
-            &mut roll
-        } else {
-            &mut pitch
+        let p0 = stance.cg_m.truncate();
+        let blank = SupportEdge {
+            edge: Edge {
+                start: DVec2::ZERO,
+                end: DVec2::ZERO,
+                inward: DVec2::X,
+            },
+            side: EdgeSide::Left,
+            d0_m: 1.0,
         };
-        target.offer(si, side, &edge, d0, h, g);
+        let mut edges = [blank; MAX_VERTICES];
+        let (mut lateral, mut other) = (false, false);
+        for (slot, edge) in edges.iter_mut().zip(polygon.edges()) {
+            let d0_m = edge.distance_m(p0);
+            if !(d0_m > 0.0) {
+                return Err(StabilityError::CgOutsideSupport { outside_m: -d0_m });
+            }
+            let side = EdgeSide::classify(edge.inward, stance.longitudinal);
+            lateral |= side.is_lateral();
+            other |= !side.is_lateral();
+            *slot = SupportEdge { edge, side, d0_m };
+        }
+        if !(lateral && other) {
+            return Err(StabilityError::NoEdgeOfClass(if lateral {
+                "front or rear"
+            } else {
+                "lateral"
+            }));
+        }
+        Ok(Self {
+            polygon,
+            edges,
+            cg_m: stance.cg_m,
+        })
     }
-    let (Some(roll_edge), Some(pitch_edge)) = (roll.side, pitch.side) else {
-        return Err(StabilityError::NoEdgeOfClass(if roll.side.is_none() {
-            "lateral"
-        } else {
-            "front or rear"
-        }));
-    };
-    Ok(Stability {
-        si_roll: roll.si,
-        si_pitch: pitch.si,
-        roll_edge,
-        pitch_edge,
-        roll_margin_rad: roll.margin_rad(),
-        pitch_margin_rad: pitch.margin_rad(),
-        projected_cg_m: p,
-    })
+
+    /// The support polygon.
+    pub fn polygon(&self) -> &SupportPolygon {
+        &self.polygon
+    }
+
+    /// Centre of gravity, m, in the stance's frame (z its height).
+    pub fn cg_m(&self) -> DVec3 {
+        self.cg_m
+    }
+
+    /// Indices and margins under `gravity_m_s2`, in the stance's frame.
+    pub fn evaluate(&self, gravity_m_s2: DVec3) -> Result<Stability, StabilityError> {
+        let g = gravity_m_s2;
+        if !(g.is_finite() && g.z < 0.0) {
+            return Err(StabilityError::GravityNotIntoGround { normal_m_s2: g.z });
+        }
+        let h = self.cg_m.z;
+        let p0 = self.cg_m.truncate();
+        let p = p0 + g.truncate() * (h / -g.z);
+        let mut roll = Best::new();
+        let mut pitch = Best::new();
+        for e in &self.edges[..self.polygon.vertices().len()] {
+            let target = if e.side.is_lateral() {
+                &mut roll
+            } else {
+                &mut pitch
+            };
+            target.offer(e.edge.distance_m(p), e.d0_m, e.side, &e.edge, h, g);
+        }
+        // Both classes are present: checked in `new`.
+        Ok(Stability {
+            si_roll: roll.si(),
+            si_pitch: pitch.si(),
+            roll_edge: roll.side.unwrap_or(EdgeSide::Left),
+            pitch_edge: pitch.side.unwrap_or(EdgeSide::Front),
+            roll_margin: (roll.margin_dot, roll.margin_cross),
+            pitch_margin: (pitch.margin_dot, pitch.margin_cross),
+            projected_cg_m: p,
+        })
+    }
 }
 
 /// Tilt margin of one edge (force-angle, Papadopoulos and Rey 1996), rad: the
@@ -213,7 +283,8 @@ fn pseudo_angle(x: f64, y: f64) -> f64 {
     if s == 0.0 {
         return 0.0;
     }
-    let (ax, ay) = (x / s, y / s);
+    let inv = 1.0 / s;
+    let (ax, ay) = (x * inv, y * inv);
     if ay >= 0.0 {
         if ax >= 0.0 {
             ay
@@ -227,9 +298,12 @@ fn pseudo_angle(x: f64, y: f64) -> f64 {
     }
 }
 
-/// Running minimum of SI and margin over one class of edges.
+/// Running minimum of SI and margin over one class of edges. SI_i is kept as
+/// the ratio d_i(P) / d_i(P0) in two parts and compared by cross-multiplying
+/// (the denominators are positive), so that only the minimum is divided.
 struct Best {
-    si: f64,
+    d: f64,
+    d0: f64,
     side: Option<EdgeSide>,
     margin_key: f64,
     margin_dot: f64,
@@ -239,7 +313,8 @@ struct Best {
 impl Best {
     fn new() -> Self {
         Self {
-            si: f64::INFINITY,
+            d: 0.0,
+            d0: 1.0,
             side: None,
             margin_key: f64::INFINITY,
             margin_dot: 0.0,
@@ -248,9 +323,10 @@ impl Best {
     }
 
     #[inline]
-    fn offer(&mut self, si: f64, side: EdgeSide, edge: &Edge, d0: f64, h: f64, g: DVec3) {
-        if self.side.is_none() || si < self.si {
-            self.si = si;
+    fn offer(&mut self, d: f64, d0: f64, side: EdgeSide, edge: &Edge, h: f64, g: DVec3) {
+        if self.side.is_none() || d * self.d0 < self.d * d0 {
+            self.d = d;
+            self.d0 = d0;
             self.side = Some(side);
         }
         let (dot, crs) = margin_vectors(edge, d0, h, g);
@@ -262,8 +338,8 @@ impl Best {
         }
     }
 
-    fn margin_rad(&self) -> f64 {
-        atan2(self.margin_cross, self.margin_dot)
+    fn si(&self) -> f64 {
+        100.0 * self.d / self.d0
     }
 }
 
@@ -309,8 +385,8 @@ mod tests {
         let r = evaluate(&s, DVec3::new(0.0, 0.0, -9.8)).unwrap();
         assert!((r.si_roll - 100.0).abs() < TOL);
         assert!((r.si_pitch - 100.0).abs() < TOL);
-        assert!((r.roll_margin_rad - (0.5f64 / 0.8).atan()).abs() < TOL);
-        assert!((r.pitch_margin_rad - (1.0f64 / 0.8).atan()).abs() < TOL);
+        assert!((r.roll_margin_rad() - (0.5f64 / 0.8).atan()).abs() < TOL);
+        assert!((r.pitch_margin_rad() - (1.0f64 / 0.8).atan()).abs() < TOL);
     }
 
     #[test]
@@ -320,9 +396,9 @@ mod tests {
         let r = evaluate(&s, DVec3::new(0.0, 1.0, -1.0)).unwrap();
         assert_eq!(r.roll_edge, EdgeSide::Left);
         assert!(r.si_roll.abs() < 1e-9);
-        assert!(r.roll_margin_rad.abs() < 1e-12);
+        assert!(r.roll_margin_rad().abs() < 1e-12);
         let beyond = evaluate(&s, DVec3::new(0.0, 1.2, -1.0)).unwrap();
-        assert!(beyond.si_roll < 0.0 && beyond.roll_margin_rad < 0.0);
+        assert!(beyond.si_roll < 0.0 && beyond.roll_margin_rad() < 0.0);
     }
 
     #[test]

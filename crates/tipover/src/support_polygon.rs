@@ -84,13 +84,13 @@ impl SupportPolygon {
         if points.iter().any(|p| !p.is_finite()) {
             return Err(PolygonError::NotFinite);
         }
-        // Insertion sort by (x, y): eight points, no allocation.
-        for i in 1..points.len() {
-            let mut j = i;
-            while j > 0 && lex_less(points[j], points[j - 1]) {
-                points.swap(j, j - 1);
-                j -= 1;
-            }
+        // Sort by (x, y) with the optimal 19-comparator network for eight
+        // elements: no allocation and no data-dependent branches.
+        for &(i, j) in &SORT8 {
+            let (a, b) = (points[i], points[j]);
+            let swap = lex_less(b, a);
+            points[i] = if swap { b } else { a };
+            points[j] = if swap { a } else { b };
         }
         let mut hull = [DVec2::ZERO; 2 * MAX_VERTICES + 1];
         let mut k = 0usize;
@@ -131,7 +131,7 @@ impl SupportPolygon {
         let v = self.vertices();
         (0..v.len()).map(move |i| {
             let start = v[i];
-            let end = v[(i + 1) % v.len()];
+            let end = if i + 1 < v.len() { v[i + 1] } else { v[0] };
             let inward = perp((end - start).normalize());
             Edge { start, end, inward }
         })
@@ -146,7 +146,32 @@ impl SupportPolygon {
     }
 }
 
+/// Comparators of an optimal sorting network for eight elements (depth 6).
+const SORT8: [(usize, usize); 19] = [
+    (0, 2),
+    (1, 3),
+    (4, 6),
+    (5, 7),
+    (0, 4),
+    (1, 5),
+    (2, 6),
+    (3, 7),
+    (0, 1),
+    (2, 3),
+    (4, 5),
+    (6, 7),
+    (2, 4),
+    (3, 5),
+    (1, 4),
+    (3, 6),
+    (1, 2),
+    (3, 4),
+    (5, 6),
+];
+
+/// Lexicographic order; exact ties on x are real (points on one axle line).
 #[inline]
+#[allow(clippy::float_cmp)]
 fn lex_less(a: DVec2, b: DVec2) -> bool {
     a.x < b.x || (a.x == b.x && a.y < b.y)
 }
@@ -156,7 +181,9 @@ fn lex_less(a: DVec2, b: DVec2) -> bool {
 fn turns_left(o: DVec2, a: DVec2, b: DVec2) -> bool {
     let u = a - o;
     let w = b - o;
-    cross(u, w) > COLLINEAR_SINE * u.length() * w.length()
+    let c = cross(u, w);
+    // c > sine |u| |w|, squared to spare two square roots.
+    c > 0.0 && c * c > COLLINEAR_SINE * COLLINEAR_SINE * u.length_squared() * w.length_squared()
 }
 
 #[cfg(test)]
@@ -190,6 +217,21 @@ mod tests {
         assert!((area - 1.0).abs() < 1e-12);
         assert!((p.depth_m(DVec2::new(0.5, 0.0)) - 0.5).abs() < 1e-12);
         assert!(p.depth_m(DVec2::new(0.5, 0.6)) < 0.0);
+    }
+
+    #[test]
+    fn sorting_network_sorts_every_binary_input() {
+        // 0-1 principle: a network that sorts all 2^8 inputs of zeros and
+        // ones sorts every input.
+        for bits in 0u32..256 {
+            let mut v: [f64; 8] = core::array::from_fn(|i| f64::from((bits >> i) & 1));
+            for &(i, j) in &SORT8 {
+                if v[j] < v[i] {
+                    v.swap(i, j);
+                }
+            }
+            assert!(v.windows(2).all(|w| w[0] <= w[1]), "{bits:08b}");
+        }
     }
 
     #[test]

@@ -150,10 +150,15 @@ impl Articulated {
     }
 
     pub(crate) fn stance_unchecked(&self, pose: Pose, articulation_rad: f64) -> Stance {
+        self.stance_in(pose.frame(), crate::math::unit(articulation_rad))
+    }
+
+    /// The stance with the rear half's frame `rear` and the articulation given
+    /// as the unit vector `turn` (cos, sin of the angle).
+    pub(crate) fn stance_in(&self, rear: Frame2, turn: glam::DVec2) -> Stance {
         let (rs, fs) = (&self.spec.rear, &self.spec.front);
-        let rear = pose.frame();
         let joint = rear.point(rs.joint_to_axle_m, 0.0);
-        let front_x = crate::math::unit(pose.heading_rad + articulation_rad);
+        let front_x = super::conventional::rotate(rear.x, turn);
         let front = Frame2 {
             origin: joint + front_x * fs.joint_to_axle_m,
             x: front_x,

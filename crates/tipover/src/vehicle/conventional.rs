@@ -10,7 +10,7 @@ use super::{
     VehicleError,
 };
 use crate::math::{atan, perp, tan, unit};
-use crate::stance::{Pose, Stance};
+use crate::stance::{Frame2, Pose, Stance};
 use crate::support_polygon::Segment;
 
 /// An axle's wheels.
@@ -198,8 +198,14 @@ impl Conventional {
     }
 
     pub(crate) fn stance_unchecked(&self, pose: Pose, steer: WheelSteer) -> Stance {
+        self.stance_in(pose.frame(), unit(steer.left_rad), unit(steer.right_rad))
+    }
+
+    /// The stance with the body frame `f` and the front wheels turned by the
+    /// unit vectors `left` and `right` (cos, sin of each steering angle), so
+    /// that a sweep computes the trigonometry once.
+    pub(crate) fn stance_in(&self, f: Frame2, left: DVec2, right: DVec2) -> Stance {
         let s = &self.spec;
-        let f = pose.frame();
         let rear_half = s.rear_axle.track_m / 2.0;
         let rear_p = s.rear_axle.tyre_width_m / 2.0;
         let lateral = f.y();
@@ -214,9 +220,9 @@ impl Conventional {
         let offset = s.front_axle.kingpin_offset_m;
         let front_p = s.front_axle.tyre_width_m / 2.0;
         // side = +1 left wheel, -1 right wheel.
-        let front = |side: f64, steer_rad: f64| {
+        let front = |side: f64, turn: DVec2| {
             let kingpin = f.point(s.wheelbase_m, side * ky);
-            let axle_dir = rotate(lateral, steer_rad);
+            let axle_dir = rotate(lateral, turn);
             let c = kingpin + axle_dir * (side * offset);
             Segment {
                 a: c + axle_dir * front_p,
@@ -228,8 +234,8 @@ impl Conventional {
             contacts: [
                 rear(rear_half),
                 rear(-rear_half),
-                front(1.0, steer.left_rad),
-                front(-1.0, steer.right_rad),
+                front(1.0, left),
+                front(-1.0, right),
             ],
             cg_m: DVec3::new(cg.x, cg.y, s.cg.height_m),
             longitudinal: f.x,
@@ -237,11 +243,10 @@ impl Conventional {
     }
 }
 
-/// `v` turned anticlockwise by `angle_rad`.
+/// `v` turned anticlockwise by the angle whose (cos, sin) is `turn`.
 #[inline]
-fn rotate(v: DVec2, angle_rad: f64) -> DVec2 {
-    let u = unit(angle_rad);
-    v * u.x + perp(v) * u.y
+pub(crate) fn rotate(v: DVec2, turn: DVec2) -> DVec2 {
+    v * turn.x + perp(v) * turn.y
 }
 
 #[cfg(test)]

@@ -11,7 +11,6 @@ mod conventional;
 pub use articulated::{Articulated, ArticulatedSpec, HalfSpec};
 pub use conventional::{AxleSpec, Conventional, ConventionalSpec, FrontAxleSpec, WheelSteer};
 
-use crate::stability::StabilityError;
 use crate::stance::{Pose, Stance};
 
 /// Position of a centre of gravity in a body frame, m.
@@ -199,6 +198,55 @@ impl Vehicle {
     }
 }
 
+/// A vehicle with its steering fixed and checked, the steering's
+/// trigonometry done once, ready to be placed many times (a sweep, a monitor).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Steered {
+    Conventional {
+        vehicle: Conventional,
+        left: glam::DVec2,
+        right: glam::DVec2,
+    },
+    Articulated {
+        vehicle: Articulated,
+        turn: glam::DVec2,
+    },
+}
+
+impl Steered {
+    /// Check `steering` against `vehicle` and fix it.
+    pub(crate) fn new(vehicle: &Vehicle, steering: Steering) -> Result<Self, KinematicsError> {
+        vehicle.stance(Pose::ORIGIN, steering)?;
+        Ok(match (vehicle, steering) {
+            (Vehicle::Conventional(v), Steering::Wheels(w)) => Steered::Conventional {
+                vehicle: *v,
+                left: crate::math::unit(w.left_rad),
+                right: crate::math::unit(w.right_rad),
+            },
+            (Vehicle::Articulated(v), Steering::Articulation { angle_rad }) => {
+                Steered::Articulated {
+                    vehicle: *v,
+                    turn: crate::math::unit(angle_rad),
+                }
+            }
+            _ => return Err(KinematicsError::KindMismatch),
+        })
+    }
+
+    /// The stance with the (rear) body frame `frame`.
+    #[inline]
+    pub(crate) fn stance_in(&self, frame: crate::stance::Frame2) -> Stance {
+        match self {
+            Steered::Conventional {
+                vehicle,
+                left,
+                right,
+            } => vehicle.stance_in(frame, *left, *right),
+            Steered::Articulated { vehicle, turn } => vehicle.stance_in(frame, *turn),
+        }
+    }
+}
+
 pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64, VehicleError> {
     if value.is_finite() {
         Ok(value)
@@ -287,27 +335,4 @@ pub(crate) fn cg_inside(
     } else {
         Ok(())
     }
-}
-
-impl From<KinematicsError> for StabilityOrKinematics {
-    fn from(e: KinematicsError) -> Self {
-        StabilityOrKinematics::Kinematics(e)
-    }
-}
-
-impl From<StabilityError> for StabilityOrKinematics {
-    fn from(e: StabilityError) -> Self {
-        StabilityOrKinematics::Stability(e)
-    }
-}
-
-/// Either error of placing and evaluating a vehicle.
-#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-pub enum StabilityOrKinematics {
-    /// Placing failed.
-    #[error(transparent)]
-    Kinematics(KinematicsError),
-    /// Evaluating failed.
-    #[error(transparent)]
-    Stability(StabilityError),
 }
