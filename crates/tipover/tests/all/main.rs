@@ -1,0 +1,7 @@
+//! Integration tests of the tipover library, one binary for fast linking.
+
+mod closed_forms;
+mod common;
+mod golden;
+mod properties;
+mod vehicle_files;
