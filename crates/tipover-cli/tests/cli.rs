@@ -1,0 +1,290 @@
+//! End-to-end tests of the `tipover` binary: outputs, errors, exit codes.
+
+use std::io::{BufRead, BufReader};
+use std::path::PathBuf;
+use std::process::{Command, Output, Stdio};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn tipover(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_tipover"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+#[test]
+fn paper_text_table() {
+    let o = tipover(&["paper"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    insta::assert_snapshot!(stdout(&o));
+}
+
+#[test]
+fn paper_json_has_the_documented_shape() {
+    let o = tipover(&["paper", "--format", "json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let obj = v.as_object().unwrap();
+    assert_eq!(obj.keys().collect::<Vec<_>>(), vec!["table4"]);
+    let cells = v["table4"].as_array().unwrap();
+    assert_eq!(cells.len(), 16);
+    let first = &cells[0];
+    let mut keys: Vec<&str> = first
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
+    keys.sort_unstable();
+    let mut documented = [
+        "tractor",
+        "phi_deg",
+        "slope_deg",
+        "si_roll",
+        "si_roll_physical",
+        "published",
+    ];
+    documented.sort_unstable();
+    assert_eq!(keys, documented);
+    assert_eq!(first["tractor"], "articulated");
+    assert_eq!(first["phi_deg"], 90);
+    assert_eq!(first["slope_deg"], 10);
+    assert_eq!(first["published"], 89.0);
+    for c in cells {
+        assert!(c["si_roll"].is_f64() && c["si_roll_physical"].is_f64());
+        if c["phi_deg"] == 270 {
+            assert!(c["published"].is_null(), "no published value at 270: {c}");
+        } else {
+            assert!(c["published"].is_f64());
+        }
+    }
+}
+
+#[test]
+fn circle_csv_rows_and_columns() {
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        "vehicles/mazzetto2013-conventional.toml",
+        "--radius",
+        "5",
+        "--slope",
+        "0:40:10",
+        "--phi",
+        "0:330:30",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header[..4], ["slope_deg", "phi_deg", "si_roll", "si_pitch"]);
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 5 * 12);
+    for r in &rows {
+        assert_eq!(r.len(), header.len());
+        if r[0] == "0" {
+            assert_eq!(r[2], "100.0000");
+            assert_eq!(r[3], "100.0000");
+        }
+    }
+}
+
+#[test]
+fn circle_paper_json_to_a_file() {
+    let out = std::env::temp_dir().join(format!("tipover-circle-{}.json", std::process::id()));
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        "vehicles/mazzetto2013-articulated.toml",
+        "--radius",
+        "5",
+        "--slope",
+        "10",
+        "--phi",
+        "90",
+        "--index",
+        "paper",
+        "--format",
+        "json",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.stdout.is_empty());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    std::fs::remove_file(&out).ok();
+    assert_eq!(v["index"], "paper");
+    let row = &v["rows"][0];
+    let si = row["si_roll"].as_f64().unwrap();
+    assert!((si - 89.0).abs() <= 1.0, "{si}");
+    // The paper construction's articulation: 2 atan(2 l / r).
+    let art = row["articulation_deg"].as_f64().unwrap();
+    assert!((art - 2.0 * (1.2f64 / 5.0).atan().to_degrees()).abs() < 1e-4);
+}
+
+#[test]
+fn radius_below_minimum_states_the_minimum() {
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        "vehicles/mazzetto2013-conventional.toml",
+        "--radius",
+        "1",
+        "--slope",
+        "10",
+        "--phi",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("minimum turning radius of 1.500 m"), "{e}");
+}
+
+#[test]
+fn bad_vehicle_file_names_file_line_and_field() {
+    let dir = std::env::temp_dir().join(format!("tipover-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    let text = std::fs::read_to_string(root().join("vehicles/mazzetto2013-conventional.toml"))
+        .unwrap()
+        .replace("mass_kg = 950", "mass_kg = -950");
+    std::fs::write(&path, &text).unwrap();
+    let o = tipover(&["tilt", "--vehicle", path.to_str().unwrap()]);
+    std::fs::remove_dir_all(&dir).ok();
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    let line = text.lines().position(|l| l.starts_with("mass_kg")).unwrap() + 1;
+    assert!(e.contains("bad.toml"), "{e}");
+    assert!(e.contains(&format!("line {line}")), "{e}");
+    assert!(
+        e.contains("`mass_kg` = -950: must be greater than zero"),
+        "{e}"
+    );
+}
+
+#[test]
+fn missing_file_and_bad_ranges_exit_2() {
+    let o = tipover(&["tilt", "--vehicle", "no/such/file.toml"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no/such/file.toml"));
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        "vehicles/mazzetto2013-conventional.toml",
+        "--radius",
+        "5",
+        "--slope",
+        "0:95:5",
+        "--phi",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("below 90 degrees"));
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        "vehicles/mazzetto2013-conventional.toml",
+        "--radius",
+        "5",
+        "--slope",
+        "0:10:0",
+        "--phi",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("step"));
+}
+
+#[test]
+fn tilt_json_minima() {
+    let o = tipover(&[
+        "tilt",
+        "--vehicle",
+        "vehicles/mazzetto2013-articulated.toml",
+        "--format",
+        "json",
+        "--heading-step",
+        "15",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["map"].as_array().unwrap().len(), 24);
+    // Symmetric tractor, half-width 0.45 m, height 0.35 m: atan(0.45 / 0.35).
+    let lat = v["minima"]["lateral"]["overturn_deg"].as_f64().unwrap();
+    assert!(
+        (lat - (0.45f64 / 0.35).atan().to_degrees()).abs() < 1e-4,
+        "{lat}"
+    );
+    let h = v["minima"]["lateral"]["heading_deg"].as_f64().unwrap();
+    assert!((h - 90.0).abs() < 1e-6 || (h - 270.0).abs() < 1e-6, "{h}");
+}
+
+#[test]
+fn every_help_states_units() {
+    for cmd in ["circle", "paper", "tilt"] {
+        let o = tipover(&[cmd, "--help"]);
+        assert!(o.status.success());
+        let h = stdout(&o);
+        assert!(h.contains("degrees"), "{cmd} --help: {h}");
+        if cmd != "paper" {
+            assert!(
+                h.contains("TOML"),
+                "{cmd} --help names the vehicle file format"
+            );
+        }
+    }
+    let h = stdout(&tipover(&["circle", "--help"]));
+    assert!(h.contains("metres") && h.contains("percent"));
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_tipover"))
+        .args([
+            "circle",
+            "--vehicle",
+            "vehicles/mazzetto2013-conventional.toml",
+            "--radius",
+            "5",
+            "--slope",
+            "0:80:0.01",
+            "--phi",
+            "0:359:1",
+        ])
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    // The reader is dropped here: the pipe closes while tipover still writes.
+    let out = child.wait_with_output().unwrap();
+    assert!(first.starts_with("slope_deg,"));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
