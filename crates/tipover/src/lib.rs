@@ -45,6 +45,7 @@ pub mod file;
 pub mod ground;
 mod math;
 pub mod mazzetto2013;
+pub mod monitor;
 pub mod overturn;
 pub mod paper_index;
 pub mod stability;

@@ -1,0 +1,230 @@
+//! Sensor faults: values that are not numbers, saturated readings, gaps, and
+//! timestamps that go backwards; and the timeline that recovers from them.
+
+use glam::DVec3;
+
+use super::Sample;
+
+/// Which reading of a sample.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum Channel {
+    /// The timestamp.
+    Time = 0,
+    /// The accelerometer.
+    Accelerometer = 1,
+    /// The gyroscope.
+    Gyroscope = 2,
+    /// The ground speed.
+    Speed = 3,
+    /// The articulation angle.
+    Articulation = 4,
+}
+
+/// What is wrong with the sensor data.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum Fault {
+    /// A reading is NaN or infinite; the sample is ignored.
+    #[error("a {0:?} reading is not a finite number")]
+    NotFinite(Channel),
+    /// A reading is at or beyond the sensor's full scale; the sample is ignored.
+    #[error("a {0:?} reading is at the sensor's full scale")]
+    Saturated(Channel),
+    /// The time since the last good sample is longer than the gap limit; the
+    /// filters start again from this sample.
+    #[error("{dt_s} s since the last good sample, more than the gap limit")]
+    Gap {
+        /// Time since the last good sample, s.
+        dt_s: f64,
+    },
+    /// The timestamp is not later than the last good one; the sample is ignored.
+    #[error("the timestamp went back by {back_s} s")]
+    TimeBackwards {
+        /// How far back, s (0 for a repeated timestamp).
+        back_s: f64,
+    },
+    /// The articulation angle is beyond the vehicle's limit.
+    #[error("articulation {angle_rad} rad is beyond the vehicle's limit")]
+    ArticulationOutOfRange {
+        /// The angle read, rad.
+        angle_rad: f64,
+    },
+}
+
+impl Fault {
+    /// Lower-case name, for files and tables.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Fault::NotFinite(c) => match c {
+                Channel::Time => "not_finite_time",
+                Channel::Accelerometer => "not_finite_accelerometer",
+                Channel::Gyroscope => "not_finite_gyroscope",
+                Channel::Speed => "not_finite_speed",
+                Channel::Articulation => "not_finite_articulation",
+            },
+            Fault::Saturated(c) => match c {
+                Channel::Accelerometer => "saturated_accelerometer",
+                Channel::Gyroscope => "saturated_gyroscope",
+                _ => "saturated",
+            },
+            Fault::Gap { .. } => "gap",
+            Fault::TimeBackwards { .. } => "time_backwards",
+            Fault::ArticulationOutOfRange { .. } => "articulation_out_of_range",
+        }
+    }
+
+    /// A small integer for the C interface: 1 + the variant's position, the
+    /// channel in the tens (NotFinite of the gyroscope is 21).
+    pub fn code(&self) -> u32 {
+        match self {
+            Fault::NotFinite(c) => 1 + 10 * *c as u32,
+            Fault::Saturated(c) => 2 + 10 * *c as u32,
+            Fault::Gap { .. } => 3,
+            Fault::TimeBackwards { .. } => 4,
+            Fault::ArticulationOutOfRange { .. } => 5,
+        }
+    }
+}
+
+/// Full scales of the sensor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorRange {
+    /// Accelerometer full scale per axis, m/s^2 (> 0).
+    pub accel_full_scale_m_s2: f64,
+    /// Gyroscope full scale per axis, rad/s (> 0).
+    pub gyro_full_scale_rad_s: f64,
+}
+
+/// A reading within this fraction of full scale is taken as saturated: a
+/// clipped reading sits at the last code, which is a count or two below the
+/// nominal full scale.
+pub const SATURATION_FRACTION: f64 = 0.999;
+
+fn saturated(v: DVec3, full_scale: f64) -> bool {
+    v.abs().max_element() >= full_scale * SATURATION_FRACTION
+}
+
+/// Non-finite and saturated readings, in the order time, accelerometer,
+/// gyroscope, speed, articulation.
+pub(crate) fn check_values(s: &Sample, range: &SensorRange) -> Result<(), Fault> {
+    if !s.t_s.is_finite() {
+        return Err(Fault::NotFinite(Channel::Time));
+    }
+    if !s.accel_m_s2.is_finite() {
+        return Err(Fault::NotFinite(Channel::Accelerometer));
+    }
+    if !s.gyro_rad_s.is_finite() {
+        return Err(Fault::NotFinite(Channel::Gyroscope));
+    }
+    if s.speed_m_s.is_some_and(|v| !v.is_finite()) {
+        return Err(Fault::NotFinite(Channel::Speed));
+    }
+    if s.articulation_rad.is_some_and(|v| !v.is_finite()) {
+        return Err(Fault::NotFinite(Channel::Articulation));
+    }
+    if saturated(s.accel_m_s2, range.accel_full_scale_m_s2) {
+        return Err(Fault::Saturated(Channel::Accelerometer));
+    }
+    if saturated(s.gyro_rad_s, range.gyro_full_scale_rad_s) {
+        return Err(Fault::Saturated(Channel::Gyroscope));
+    }
+    Ok(())
+}
+
+/// What the timeline says of a sample's timestamp.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Step {
+    /// The first sample, or the first of a new timeline: start the filters.
+    Start,
+    /// The next sample, `dt_s` after the last good one.
+    Next { dt_s: f64 },
+}
+
+/// The last good timestamp, and a candidate new timeline after the clock went
+/// back (a sensor that restarted counts from zero again): once
+/// `adopt_after` samples in a row advance on it, it is adopted.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Timeline {
+    last_s: Option<f64>,
+    candidate: Option<(f64, u32)>,
+    gap_s: f64,
+    adopt_after: u32,
+}
+
+impl Timeline {
+    pub(crate) fn new(gap_s: f64, adopt_after: u32) -> Self {
+        Self {
+            last_s: None,
+            candidate: None,
+            gap_s,
+            adopt_after,
+        }
+    }
+
+    /// Place `t_s` (finite) on the timeline.
+    pub(crate) fn advance(&mut self, t_s: f64) -> Result<Step, Fault> {
+        let Some(last) = self.last_s else {
+            self.last_s = Some(t_s);
+            return Ok(Step::Start);
+        };
+        if t_s > last {
+            self.candidate = None;
+            self.last_s = Some(t_s);
+            let dt_s = t_s - last;
+            return if dt_s > self.gap_s {
+                Err(Fault::Gap { dt_s })
+            } else {
+                Ok(Step::Next { dt_s })
+            };
+        }
+        let run = match self.candidate {
+            Some((c, n)) if t_s > c && t_s - c <= self.gap_s => n + 1,
+            _ => 1,
+        };
+        if run >= self.adopt_after {
+            self.candidate = None;
+            self.last_s = Some(t_s);
+            return Ok(Step::Start);
+        }
+        self.candidate = Some((t_s, run));
+        Err(Fault::TimeBackwards { back_s: last - t_s })
+    }
+
+    /// Forget everything: the next sample starts.
+    pub(crate) fn reset(&mut self) {
+        self.last_s = None;
+        self.candidate = None;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_single_step_back_is_a_fault_and_the_old_timeline_continues() {
+        let mut t = Timeline::new(0.1, 5);
+        assert_eq!(t.advance(1.0), Ok(Step::Start));
+        assert_eq!(t.advance(1.01), Ok(Step::Next { dt_s: 1.01 - 1.0 }));
+        assert!(matches!(t.advance(0.5), Err(Fault::TimeBackwards { .. })));
+        assert!(matches!(t.advance(1.02), Ok(Step::Next { .. })));
+    }
+
+    #[test]
+    fn a_restarted_clock_is_adopted_after_a_run_of_good_samples() {
+        let mut t = Timeline::new(0.1, 3);
+        t.advance(10.0).unwrap();
+        assert!(t.advance(0.0).is_err());
+        assert!(t.advance(0.01).is_err());
+        assert_eq!(t.advance(0.02), Ok(Step::Start));
+        assert!(matches!(t.advance(0.03), Ok(Step::Next { .. })));
+    }
+
+    #[test]
+    fn a_gap_is_reported_with_its_length() {
+        let mut t = Timeline::new(0.05, 3);
+        t.advance(0.0).unwrap();
+        assert_eq!(t.advance(0.5), Err(Fault::Gap { dt_s: 0.5 }));
+        assert!(matches!(t.advance(0.51), Ok(Step::Next { .. })));
+    }
+}

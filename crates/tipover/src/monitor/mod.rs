@@ -1,0 +1,629 @@
+//! Real-time monitor: IMU samples in, attitude, stability indices and warnings
+//! out, one sample at a time (SPEC section 9, issue 4).
+//!
+//! [`Monitor::update`] allocates nothing, reads no clock and never panics: a
+//! bad sample gives an [`Output`] with [`Level::SensorFault`] and its reason,
+//! and the monitor recovers when good samples return. The module is `no_std`.
+//!
+//! Per sample:
+//! 1. Faults: non-finite and saturated readings are rejected; the timestamp
+//!    must advance, by no more than the gap limit ([`fault`]).
+//! 2. Readings turned from sensor to body axes ([`SensorMounting`]).
+//! 3. Gyroscope bias learnt while the vehicle stands still ([`still`]).
+//! 4. Attitude by a Mahony filter ([`attitude`]); with a ground speed, the
+//!    vehicle's own acceleration in a turn (body rate x velocity: speed times
+//!    yaw rate, sideways) is removed from the accelerometer before it is used
+//!    as the reference for "up"; a specific force far from 1 g is not used.
+//! 5. Static index: gravity alone along the estimated vertical. Dynamic index:
+//!    the effective gravity, minus the low-passed specific force (gravity less
+//!    the acceleration, as the accelerometer sees it). Both through the
+//!    simulator's own [`Support`]. The accelerometer is taken to be near the
+//!    centre of gravity: its lever arm is not corrected.
+//! 6. The lower of the two indices (the governing index) drives the warnings
+//!    ([`warning`]); its level and rate from a ramp-following tracker
+//!    ([`trend`]) give the predicted time to reach the Danger threshold.
+//!
+//! The support polygon is built in the body frame once, and again only when the
+//! articulation angle read from an articulated vehicle changes by more than
+//! [`ARTICULATION_REBUILD_TOL_RAD`].
+//!
+//! ```
+//! use tipover::monitor::{Level, Monitor, MonitorConfig, Sample, SensorMounting, SensorRange};
+//! use tipover::vehicle::{AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, Vehicle};
+//! use tipover::DVec3;
+//!
+//! let tractor = Vehicle::conventional(ConventionalSpec {
+//!     mass_kg: 2000.0,
+//!     wheelbase_m: 2.0,
+//!     max_steer_rad: 0.7,
+//!     cg: CgSpec { forward_m: 0.8, left_m: 0.0, height_m: 0.7 },
+//!     front_axle: FrontAxleSpec { track_m: 1.0, tyre_width_m: 0.2, kingpin_offset_m: 0.0 },
+//!     rear_axle: AxleSpec { track_m: 1.0, tyre_width_m: 0.2 },
+//! })
+//! .unwrap();
+//! let range = SensorRange { accel_full_scale_m_s2: 16.0 * 9.80665, gyro_full_scale_rad_s: 35.0 };
+//! let config = MonitorConfig::new(SensorMounting::ALIGNED, 100.0, range);
+//! let mut monitor = Monitor::new(&tractor, config).unwrap();
+//! // Standing level: the accelerometer reads 1 g up.
+//! let out = monitor.update(&Sample {
+//!     t_s: 0.0,
+//!     accel_m_s2: DVec3::new(0.0, 0.0, 9.80665),
+//!     gyro_rad_s: DVec3::ZERO,
+//!     speed_m_s: None,
+//!     articulation_rad: None,
+//! });
+//! assert_eq!(out.level, Level::Safe);
+//! assert!((out.static_index.unwrap().si_roll_pct - 100.0).abs() < 1e-9);
+//! ```
+
+pub mod attitude;
+pub mod fault;
+mod lowpass;
+pub mod mounting;
+pub mod still;
+pub mod synth;
+mod trend;
+pub mod warning;
+
+pub use attitude::{AttitudeGains, Tilt};
+pub use fault::{Channel, Fault, SensorRange};
+pub use mounting::SensorMounting;
+pub use warning::{Cause, Level, WarningConfig};
+
+use glam::DVec3;
+
+use crate::stability::{EdgeSide, Stability, StabilityError, Support};
+use crate::stance::Pose;
+use crate::vehicle::{KinematicsError, Steering, Vehicle};
+use crate::STANDARD_GRAVITY_M_S2;
+
+use attitude::Attitude;
+use fault::{Step, Timeline};
+use lowpass::LowPass;
+use still::BiasEstimator;
+use trend::Trend;
+use warning::Warning;
+
+/// The support is rebuilt when the articulation read differs from the one it
+/// was built for by more than this, rad (0.25 deg): the index of the
+/// publication's articulated tractor moves by less than 0.1 percentage point
+/// over such a change, well inside the attitude's own uncertainty.
+pub const ARTICULATION_REBUILD_TOL_RAD: f64 = 0.25 * core::f64::consts::PI / 180.0;
+
+/// A falling index slower than this, percent per second, is not an approach
+/// to Danger (it would take over an hour to lose four points).
+pub const MIN_APPROACH_RATE_PCT_S: f64 = 1e-3;
+
+/// One IMU sample, in sensor axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Timestamp, s, increasing.
+    pub t_s: f64,
+    /// Accelerometer (specific force), sensor axes, m/s^2: 1 g up at rest.
+    pub accel_m_s2: DVec3,
+    /// Gyroscope, sensor axes, rad/s.
+    pub gyro_rad_s: DVec3,
+    /// Ground speed along the body's x axis, m/s, when known.
+    pub speed_m_s: Option<f64>,
+    /// Articulation angle of an articulated tractor, rad, positive with the
+    /// front half turned left, when known (ignored for a conventional one).
+    pub articulation_rad: Option<f64>,
+}
+
+/// Monitor settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MonitorConfig {
+    /// How the sensor is mounted on the (rear) body.
+    pub mounting: SensorMounting,
+    /// Nominal sample rate, Hz (> 0).
+    pub sample_rate_hz: f64,
+    /// The sensor's full scales.
+    pub range: SensorRange,
+    /// Warning thresholds and timing.
+    pub warning: WarningConfig,
+    /// Attitude filter gains.
+    pub attitude: AttitudeGains,
+    /// Low-pass of the specific force for the dynamic index, s (> 0).
+    pub specific_force_time_constant_s: f64,
+    /// Smoothing of the governing index for its rate, s (> 0).
+    pub trend_time_constant_s: f64,
+    /// A gap longer than this many sample periods is a fault (> 1).
+    pub gap_periods: f64,
+    /// Good samples after a fault before the levels are trusted again (>= 1).
+    pub recovery_samples: u32,
+    /// The accelerometer is not used as the reference for "up" when its
+    /// specific force (after compensation) differs from 1 g by more than
+    /// this, m/s^2 (> 0): a bump or a hard brake, not gravity.
+    pub accel_reject_m_s2: f64,
+}
+
+impl MonitorConfig {
+    /// Settings for a sensor with the given mounting, rate and full scales, with
+    /// the defaults below for the rest. Each is a decision, written here:
+    /// - Caution below SI 50 %, Danger below SI 25 %, hysteresis 5 points,
+    ///   dwell 0.5 s, lead 0.5 s (the issue: a deployable roll-over structure
+    ///   needs under 0.3 s, a side overturn takes about 0.75 s);
+    /// - attitude gain 1 rad/s (a 1 s correction), 10 rad/s for the first 1 s;
+    /// - specific force low-pass 0.1 s (keeps the 0.75 s of an overturn,
+    ///   removes engine vibration), index trend 0.2 s;
+    /// - gap limit 5 periods, recovery 10 samples, accelerometer rejected
+    ///   beyond 2 m/s^2 from 1 g.
+    pub fn new(mounting: SensorMounting, sample_rate_hz: f64, range: SensorRange) -> Self {
+        Self {
+            mounting,
+            sample_rate_hz,
+            range,
+            warning: WarningConfig {
+                caution_si_pct: 50.0,
+                danger_si_pct: 25.0,
+                hysteresis_pct: 5.0,
+                min_dwell_s: 0.5,
+                lead_s: 0.5,
+            },
+            attitude: AttitudeGains {
+                kp_rad_s: 1.0,
+                startup_kp_rad_s: 10.0,
+                startup_s: 1.0,
+            },
+            specific_force_time_constant_s: 0.1,
+            trend_time_constant_s: 0.2,
+            gap_periods: 5.0,
+            recovery_samples: 10,
+            accel_reject_m_s2: 2.0,
+        }
+    }
+}
+
+/// A monitor that cannot be built.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum MonitorError {
+    /// A setting is out of range.
+    #[error("monitor setting `{field}` = {value}: {expected}")]
+    Config {
+        /// The field path.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// What would be right.
+        expected: &'static str,
+    },
+    /// The vehicle cannot be placed straight.
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+    /// The vehicle's support has no stability measures.
+    #[error(transparent)]
+    Stability(#[from] StabilityError),
+}
+
+/// Indices and tilt margins of one effective gravity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IndexReading {
+    /// SI_roll, percent.
+    pub si_roll_pct: f64,
+    /// SI_pitch, percent.
+    pub si_pitch_pct: f64,
+    /// Smallest lateral tilt margin, rad.
+    pub roll_margin_rad: f64,
+    /// Smallest front/rear tilt margin, rad.
+    pub pitch_margin_rad: f64,
+    /// The lateral edge of `si_roll_pct`.
+    pub roll_edge: EdgeSide,
+    /// The front or rear edge of `si_pitch_pct`.
+    pub pitch_edge: EdgeSide,
+}
+
+impl IndexReading {
+    pub(crate) fn from_stability(s: &Stability) -> Self {
+        Self {
+            si_roll_pct: s.si_roll,
+            si_pitch_pct: s.si_pitch,
+            roll_margin_rad: s.roll_margin_rad(),
+            pitch_margin_rad: s.pitch_margin_rad(),
+            roll_edge: s.roll_edge,
+            pitch_edge: s.pitch_edge,
+        }
+    }
+
+    /// The smaller index, percent.
+    pub fn si_min_pct(&self) -> f64 {
+        self.si_roll_pct.min(self.si_pitch_pct)
+    }
+}
+
+/// Why the level is what it is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Reason {
+    /// Good data; the cause of the level.
+    Index(Cause),
+    /// The estimated vertical no longer presses the vehicle onto its wheels:
+    /// it is on its side or beyond.
+    Overturned,
+    /// Neither the attitude nor the specific force gives a vertical that
+    /// presses the vehicle onto the ground (free fall, or an accelerometer
+    /// that reads nothing): no index.
+    NoVertical,
+    /// This sample is faulty (or, for a gap, follows one).
+    Fault(Fault),
+    /// Good samples again after this fault; the levels resume after the
+    /// configured number of them.
+    Recovering(Fault),
+}
+
+impl Reason {
+    /// Lower-case name, for files and tables.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Reason::Index(c) => match c {
+                Cause::AboveThresholds => "above_thresholds",
+                Cause::BelowCaution => "below_caution",
+                Cause::BelowDanger => "below_danger",
+                Cause::PredictedDanger => "predicted_danger",
+                Cause::Held => "held",
+            },
+            Reason::Overturned => "overturned",
+            Reason::NoVertical => "no_vertical",
+            Reason::Fault(f) => f.name(),
+            Reason::Recovering(_) => "recovering",
+        }
+    }
+}
+
+/// The monitor's answer for one sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Output {
+    /// The sample's timestamp, s.
+    pub t_s: f64,
+    /// Warning level.
+    pub level: Level,
+    /// Why.
+    pub reason: Reason,
+    /// Roll and pitch of the body, when known.
+    pub tilt: Option<Tilt>,
+    /// Indices under gravity alone along the estimated vertical.
+    pub static_index: Option<IndexReading>,
+    /// Indices under the low-passed measured specific force.
+    pub dynamic_index: Option<IndexReading>,
+    /// The governing index (the lower of the two), percent.
+    pub si_pct: Option<f64>,
+    /// Its rate of change, percent per second.
+    pub si_rate_pct_s: Option<f64>,
+    /// Predicted time for the governing index to reach the Danger threshold
+    /// at its current rate, s; zero when below it; `None` when not falling.
+    pub time_to_danger_s: Option<f64>,
+    /// Gyroscope bias estimate, body axes, rad/s.
+    pub gyro_bias_rad_s: DVec3,
+    /// True while the vehicle is taken to be standing still (bias learnt).
+    pub still: bool,
+}
+
+/// The monitor. Build once per vehicle and sensor; feed every sample.
+#[derive(Clone, Copy, Debug)]
+pub struct Monitor {
+    vehicle: Vehicle,
+    config: MonitorConfig,
+    mount: glam::DQuat,
+    support: Support,
+    articulation_rad: f64,
+    timeline: Timeline,
+    attitude: Attitude,
+    bias: BiasEstimator,
+    specific_force: LowPass,
+    trend: Trend,
+    warning: Warning,
+    recovering: Option<(Fault, u32)>,
+}
+
+fn check(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    expected: &'static str,
+) -> Result<(), MonitorError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(MonitorError::Config {
+            field,
+            value,
+            expected,
+        })
+    }
+}
+
+impl Monitor {
+    /// A monitor for `vehicle` with `config`, checked.
+    pub fn new(vehicle: &Vehicle, config: MonitorConfig) -> Result<Self, MonitorError> {
+        let c = &config;
+        let m = &c.mounting;
+        for (f, v) in [
+            ("mounting.yaw_rad", m.yaw_rad),
+            ("mounting.pitch_rad", m.pitch_rad),
+            ("mounting.roll_rad", m.roll_rad),
+        ] {
+            check(f, v, true, "must be a finite angle")?;
+        }
+        let positive = "must be greater than zero";
+        let non_negative = "must not be negative";
+        check(
+            "sample_rate_hz",
+            c.sample_rate_hz,
+            c.sample_rate_hz > 0.0,
+            positive,
+        )?;
+        let r = &c.range;
+        check(
+            "range.accel_full_scale_m_s2",
+            r.accel_full_scale_m_s2,
+            r.accel_full_scale_m_s2 > STANDARD_GRAVITY_M_S2,
+            "must exceed 1 g",
+        )?;
+        check(
+            "range.gyro_full_scale_rad_s",
+            r.gyro_full_scale_rad_s,
+            r.gyro_full_scale_rad_s > 0.0,
+            positive,
+        )?;
+        let w = &c.warning;
+        check(
+            "warning.caution_si_pct",
+            w.caution_si_pct,
+            w.caution_si_pct <= 100.0,
+            "must be at most 100",
+        )?;
+        check(
+            "warning.danger_si_pct",
+            w.danger_si_pct,
+            w.danger_si_pct < w.caution_si_pct,
+            "must be below warning.caution_si_pct",
+        )?;
+        check(
+            "warning.hysteresis_pct",
+            w.hysteresis_pct,
+            w.hysteresis_pct >= 0.0,
+            non_negative,
+        )?;
+        check(
+            "warning.min_dwell_s",
+            w.min_dwell_s,
+            w.min_dwell_s >= 0.0,
+            non_negative,
+        )?;
+        check("warning.lead_s", w.lead_s, w.lead_s >= 0.0, non_negative)?;
+        let a = &c.attitude;
+        check("attitude.kp_rad_s", a.kp_rad_s, a.kp_rad_s > 0.0, positive)?;
+        check(
+            "attitude.startup_kp_rad_s",
+            a.startup_kp_rad_s,
+            a.startup_kp_rad_s >= a.kp_rad_s,
+            "must be at least attitude.kp_rad_s",
+        )?;
+        check(
+            "attitude.startup_s",
+            a.startup_s,
+            a.startup_s >= 0.0,
+            non_negative,
+        )?;
+        check(
+            "specific_force_time_constant_s",
+            c.specific_force_time_constant_s,
+            c.specific_force_time_constant_s > 0.0,
+            positive,
+        )?;
+        check(
+            "trend_time_constant_s",
+            c.trend_time_constant_s,
+            c.trend_time_constant_s > 0.0,
+            positive,
+        )?;
+        check(
+            "gap_periods",
+            c.gap_periods,
+            c.gap_periods > 1.0,
+            "must be more than one period",
+        )?;
+        check(
+            "recovery_samples",
+            c.recovery_samples as f64,
+            c.recovery_samples >= 1,
+            "must be at least 1",
+        )?;
+        check(
+            "accel_reject_m_s2",
+            c.accel_reject_m_s2,
+            c.accel_reject_m_s2 > 0.0,
+            positive,
+        )?;
+        let support = Support::new(&vehicle.stance(Pose::ORIGIN, vehicle.straight())?)?;
+        Ok(Self {
+            vehicle: *vehicle,
+            config,
+            mount: c.mounting.sensor_to_body(),
+            support,
+            articulation_rad: 0.0,
+            timeline: Timeline::new(c.gap_periods / c.sample_rate_hz, c.recovery_samples),
+            attitude: Attitude::new(c.attitude),
+            bias: BiasEstimator::new(),
+            specific_force: LowPass::new(c.specific_force_time_constant_s),
+            trend: Trend::new(c.trend_time_constant_s),
+            warning: Warning::new(c.warning),
+            recovering: None,
+        })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &MonitorConfig {
+        &self.config
+    }
+
+    /// The support polygon in use (body frame).
+    pub fn support(&self) -> &Support {
+        &self.support
+    }
+
+    /// Forget the state (the learnt bias included): as if just built.
+    pub fn reset(&mut self) {
+        self.timeline.reset();
+        self.bias = BiasEstimator::new();
+        self.restart_filters();
+        self.warning.reset();
+        self.recovering = None;
+    }
+
+    fn restart_filters(&mut self) {
+        self.attitude.reset();
+        self.bias.restart();
+        self.specific_force.reset();
+        self.trend.reset();
+    }
+
+    fn fault(&mut self, t_s: f64, fault: Fault) -> Output {
+        self.warning.reset();
+        self.recovering = Some((fault, self.config.recovery_samples));
+        Output {
+            t_s,
+            level: Level::SensorFault,
+            reason: Reason::Fault(fault),
+            tilt: None,
+            static_index: None,
+            dynamic_index: None,
+            si_pct: None,
+            si_rate_pct_s: None,
+            time_to_danger_s: None,
+            gyro_bias_rad_s: self.bias.bias_rad_s(),
+            still: false,
+        }
+    }
+
+    /// Rebuild the support if an articulated vehicle's articulation has moved.
+    fn follow_articulation(&mut self, angle_rad: Option<f64>) -> Result<(), Fault> {
+        let (Vehicle::Articulated(_), Some(angle_rad)) = (&self.vehicle, angle_rad) else {
+            return Ok(());
+        };
+        if (angle_rad - self.articulation_rad).abs() <= ARTICULATION_REBUILD_TOL_RAD {
+            return Ok(());
+        }
+        let stance = self
+            .vehicle
+            .stance(Pose::ORIGIN, Steering::Articulation { angle_rad })
+            .map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
+        self.support =
+            Support::new(&stance).map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
+        self.articulation_rad = angle_rad;
+        Ok(())
+    }
+
+    /// Take one sample and say what it means. Allocates nothing, never panics.
+    pub fn update(&mut self, sample: &Sample) -> Output {
+        let t_s = sample.t_s;
+        if let Err(f) = fault::check_values(sample, &self.config.range) {
+            return self.fault(t_s, f);
+        }
+        let mut gap = None;
+        let dt_s = match self.timeline.advance(t_s) {
+            Ok(Step::Next { dt_s }) => dt_s,
+            Ok(Step::Start) => {
+                self.restart_filters();
+                1.0 / self.config.sample_rate_hz
+            }
+            Err(f @ Fault::Gap { .. }) => {
+                self.restart_filters();
+                gap = Some(f);
+                1.0 / self.config.sample_rate_hz
+            }
+            Err(f) => return self.fault(t_s, f),
+        };
+        if let Err(f) = self.follow_articulation(sample.articulation_rad) {
+            return self.fault(t_s, f);
+        }
+
+        // Body axes.
+        let f_m_s2 = self.mount * sample.accel_m_s2;
+        let raw_rate = self.mount * sample.gyro_rad_s;
+        self.bias.update(raw_rate, f_m_s2, sample.speed_m_s, dt_s);
+        let rate = raw_rate - self.bias.bias_rad_s();
+
+        // The vehicle's own acceleration in a turn: omega x (v, 0, 0).
+        let up_measured = match sample.speed_m_s {
+            Some(v) => f_m_s2 - rate.cross(DVec3::new(v, 0.0, 0.0)),
+            None => f_m_s2,
+        };
+        let trusted =
+            (up_measured.length() - STANDARD_GRAVITY_M_S2).abs() < self.config.accel_reject_m_s2;
+        if self.attitude.is_started() {
+            self.attitude
+                .update(rate, trusted.then_some(up_measured), dt_s);
+        } else if up_measured.length() > 0.0 {
+            self.attitude.start_from_up(up_measured);
+        }
+        let f_lp = self.specific_force.update(f_m_s2, dt_s);
+
+        let up = self.attitude.up();
+        let static_eval = up.map(|u| self.support.evaluate(-u * STANDARD_GRAVITY_M_S2));
+        let static_index = match static_eval {
+            Some(Ok(s)) => Some(IndexReading::from_stability(&s)),
+            _ => None,
+        };
+        let overturned = matches!(
+            static_eval,
+            Some(Err(StabilityError::GravityNotIntoGround { .. }))
+        );
+        let dynamic_index = self
+            .support
+            .evaluate(-f_lp)
+            .ok()
+            .map(|s| IndexReading::from_stability(&s));
+        let si = match (static_index, dynamic_index) {
+            (Some(s), Some(d)) => Some(s.si_min_pct().min(d.si_min_pct())),
+            (Some(s), None) => Some(s.si_min_pct()),
+            (None, Some(d)) if !overturned => Some(d.si_min_pct()),
+            _ => None,
+        };
+        let danger = self.config.warning.danger_si_pct;
+        let (si_rate, ttd) = match si {
+            Some(z) => {
+                let (x, v) = self.trend.update(z, dt_s);
+                let ttd = if x <= danger {
+                    Some(0.0)
+                } else if v < -MIN_APPROACH_RATE_PCT_S {
+                    Some((x - danger) / -v)
+                } else {
+                    None
+                };
+                (Some(v), ttd)
+            }
+            None => (None, None),
+        };
+
+        let (level, reason) = if let Some(f) = gap {
+            self.warning.reset();
+            self.recovering = Some((f, self.config.recovery_samples));
+            (Level::SensorFault, Reason::Fault(f))
+        } else if let Some((f, left)) = self.recovering {
+            self.recovering = if left > 1 { Some((f, left - 1)) } else { None };
+            (Level::SensorFault, Reason::Recovering(f))
+        } else if overturned {
+            self.warning.update(t_s, f64::NEG_INFINITY, Some(0.0));
+            (Level::Danger, Reason::Overturned)
+        } else if let Some(si) = si {
+            let (level, cause) = self.warning.update(t_s, si, ttd);
+            (level, Reason::Index(cause))
+        } else {
+            self.warning.reset();
+            (Level::SensorFault, Reason::NoVertical)
+        };
+
+        Output {
+            t_s,
+            level,
+            reason,
+            tilt: up.map(attitude::Tilt::from_up),
+            static_index,
+            dynamic_index,
+            si_pct: si,
+            si_rate_pct_s: si_rate,
+            time_to_danger_s: ttd,
+            gyro_bias_rad_s: self.bias.bias_rad_s(),
+            still: self.bias.is_still(),
+        }
+    }
+}
