@@ -27,6 +27,23 @@ pub struct CircleSetup {
     support: Support,
 }
 
+/// How the reference point (the rear axle centre) moves along the circle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion {
+    /// Speed, m/s, positive forward (anticlockwise round the circle).
+    pub speed_m_s: f64,
+    /// Acceleration along the path, m/s^2, positive speeding up, negative braking.
+    pub accel_m_s2: f64,
+}
+
+impl Motion {
+    /// Standing still: the quasi-static case.
+    pub const STILL: Motion = Motion {
+        speed_m_s: 0.0,
+        accel_m_s2: 0.0,
+    };
+}
+
 /// Why a point of the circle study has no result.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
 pub enum CircleError {
@@ -36,6 +53,9 @@ pub enum CircleError {
     /// The vehicle could not be placed.
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// Speed or acceleration is NaN or infinite.
+    #[error("speed and acceleration must be finite numbers")]
+    MotionNotFinite,
     /// The stance has no stability measures.
     #[error(transparent)]
     Stability(#[from] StabilityError),
@@ -125,20 +145,49 @@ impl CircleSetup {
         &self.support
     }
 
-    /// Physical-mode stability at angular position `phi_rad` on slope
-    /// `slope_rad`. The same as [`crate::stability::evaluate`] of
-    /// [`Self::stance_at`] under the plane's gravity, computed in the body frame.
+    /// Physical-mode stability, standing still (quasi-static), at angular
+    /// position `phi_rad` on slope `slope_rad`. The same as
+    /// [`crate::stability::evaluate`] of [`Self::stance_at`] under the plane's
+    /// gravity, computed in the body frame.
     pub fn evaluate(&self, slope_rad: f64, phi_rad: f64) -> Result<Stability, CircleError> {
+        self.evaluate_moving(slope_rad, phi_rad, Motion::STILL)
+    }
+
+    /// Acceleration of the centre of gravity in the rear body's frame, m/s^2,
+    /// when the reference point runs the circle with `motion`: centripetal
+    /// omega^2 toward the turning centre plus the tangential part of the
+    /// angular acceleration, omega = v / r, d(omega)/dt = a / r.
+    pub fn cg_acceleration_m_s2(&self, motion: Motion) -> glam::DVec2 {
+        let r = self.radius_m;
+        let omega = motion.speed_m_s / r;
+        let omega_dot = motion.accel_m_s2 / r;
+        // From the turning centre, at (0, r) in the body frame, to the CG.
+        let c = self.support.cg_m().truncate() - glam::DVec2::new(0.0, r);
+        -c * (omega * omega) + crate::math::perp(c) * omega_dot
+    }
+
+    /// Stability while driving the circle with `motion`: the effective gravity
+    /// (gravity minus the centre of gravity's acceleration) replaces gravity.
+    pub fn evaluate_moving(
+        &self,
+        slope_rad: f64,
+        phi_rad: f64,
+        motion: Motion,
+    ) -> Result<Stability, CircleError> {
         let plane = GroundPlane::circle_scenario(slope_rad)?;
         if !phi_rad.is_finite() {
             return Err(KinematicsError::PoseNotFinite.into());
+        }
+        if !(motion.speed_m_s.is_finite() && motion.accel_m_s2.is_finite()) {
+            return Err(CircleError::MotionNotFinite);
         }
         let g = plane.gravity_m_s2();
         let (s, c) = libm::sincos(phi_rad);
         // Body axes in plane coordinates: x along the tangent, y toward the centre.
         let (x, y) = (glam::DVec2::new(-s, c), glam::DVec2::new(-c, -s));
         let g_xy = g.truncate();
-        let g_body = DVec3::new(g_xy.dot(x), g_xy.dot(y), g.z);
+        let a = self.cg_acceleration_m_s2(motion);
+        let g_body = DVec3::new(g_xy.dot(x) - a.x, g_xy.dot(y) - a.y, g.z);
         let mut result = self.support.evaluate(g_body)?;
         let p = result.projected_cg_m;
         result.projected_cg_m =

@@ -14,8 +14,8 @@ use serde::Deserialize;
 use toml::Spanned;
 
 use crate::vehicle::{
-    ArticulatedSpec, AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, HalfSpec, Vehicle,
-    VehicleError,
+    AddedMass, AddedMassError, ArticulatedSpec, AxleSpec, Body, CgSpec, ConventionalSpec,
+    FrontAxleSpec, HalfSpec, Vehicle, VehicleError,
 };
 
 /// A vehicle read from a file.
@@ -25,8 +25,22 @@ pub struct VehicleFile {
     pub name: String,
     /// The optional `source` field: where the numbers come from.
     pub source: Option<String>,
-    /// The checked vehicle.
+    /// The checked vehicle, its added masses included in the bodies' masses
+    /// and centres of gravity.
     pub vehicle: Vehicle,
+    /// The vehicle as described before the added masses.
+    pub bare: Vehicle,
+    /// The `[[mass]]` entries, in file order.
+    pub added_masses: Vec<NamedMass>,
+}
+
+/// An added mass with its name from the file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedMass {
+    /// The `name` field.
+    pub name: String,
+    /// The mass.
+    pub mass: AddedMass,
 }
 
 /// What is wrong with a vehicle file, and where.
@@ -80,23 +94,15 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
     match kind.get_ref().as_str() {
         "conventional" => {
             let f: ConventionalFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
-            let vehicle = Vehicle::conventional(f.spec())
+            let bare = Vehicle::conventional(f.spec())
                 .map_err(|e| vehicle_error(text, &e, f.span_of(e.field)))?;
-            Ok(VehicleFile {
-                name: f.name,
-                source: f.source,
-                vehicle,
-            })
+            finish(text, f.name, f.source, bare, &f.mass)
         }
         "articulated" => {
             let f: ArticulatedFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
-            let vehicle = Vehicle::articulated(f.spec())
+            let bare = Vehicle::articulated(f.spec())
                 .map_err(|e| vehicle_error(text, &e, f.span_of(e.field)))?;
-            Ok(VehicleFile {
-                name: f.name,
-                source: f.source,
-                vehicle,
-            })
+            finish(text, f.name, f.source, bare, &f.mass)
         }
         other => Err(located(
             text,
@@ -107,7 +113,104 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
     }
 }
 
+/// Add the `[[mass]]` entries to a checked bare vehicle.
+fn finish(
+    text: &str,
+    name: String,
+    source: Option<String>,
+    bare: Vehicle,
+    masses: &[MassFile],
+) -> Result<VehicleFile, FileError> {
+    let mut added = Vec::with_capacity(masses.len());
+    for (i, m) in masses.iter().enumerate() {
+        let body = match m.body.as_ref().map(|b| b.get_ref().as_str()) {
+            None => match bare {
+                Vehicle::Conventional(_) => Body::Chassis,
+                Vehicle::Articulated(_) => {
+                    return Err(located(
+                        text,
+                        Some(m.mass_kg.span()),
+                        Some(&format!("mass[{i}].body")),
+                        format!("`mass[{i}].body` is missing: an articulated tractor's mass must say `body = \"front\"` or `body = \"rear\"`"),
+                    ))
+                }
+            },
+            Some("chassis") => Body::Chassis,
+            Some("front") => Body::Front,
+            Some("rear") => Body::Rear,
+            Some(other) => {
+                return Err(located(
+                    text,
+                    m.body.as_ref().map(|b| b.span()),
+                    Some(&format!("mass[{i}].body")),
+                    format!("`mass[{i}].body` = \"{other}\": it must be \"chassis\", \"front\" or \"rear\""),
+                ))
+            }
+        };
+        added.push(NamedMass {
+            name: m.name.clone(),
+            mass: AddedMass {
+                mass_kg: *m.mass_kg.get_ref(),
+                body,
+                at: CgSpec {
+                    forward_m: *m.forward_m.get_ref(),
+                    left_m: *m.left_m.get_ref(),
+                    height_m: *m.height_m.get_ref(),
+                },
+            },
+        });
+    }
+    let list: Vec<AddedMass> = added.iter().map(|n| n.mass).collect();
+    let vehicle = bare.with_added_masses(&list).map_err(|e: AddedMassError| {
+        let m = &masses[e.index];
+        let key = e.error.field.trim_start_matches("at.");
+        let span = match key {
+            "mass_kg" => Some(m.mass_kg.span()),
+            "forward_m" => Some(m.forward_m.span()),
+            "left_m" => Some(m.left_m.span()),
+            "height_m" => Some(m.height_m.span()),
+            "body" => m.body.as_ref().map(|b| b.span()).or(Some(m.mass_kg.span())),
+            _ => None,
+        };
+        let field = format!("mass[{}].{key}", e.index);
+        let value = span
+            .clone()
+            .and_then(|s| text.get(s))
+            .map(str::to_string)
+            .unwrap_or_default();
+        let shown = if value.is_empty() {
+            String::new()
+        } else {
+            format!(" = {value}")
+        };
+        located(
+            text,
+            span,
+            Some(&field),
+            format!("`{field}`{shown} (\"{}\"): {}", m.name, e.error.problem),
+        )
+    })?;
+    Ok(VehicleFile {
+        name,
+        source,
+        vehicle,
+        bare,
+        added_masses: added,
+    })
+}
+
 type Num = Spanned<f64>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MassFile {
+    name: String,
+    mass_kg: Num,
+    body: Option<Spanned<String>>,
+    forward_m: Num,
+    left_m: Num,
+    height_m: Num,
+}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -167,6 +270,8 @@ struct ConventionalFile {
     cg: CgFile,
     front_axle: AxleFile,
     rear_axle: RearAxleFile,
+    #[serde(default)]
+    mass: Vec<MassFile>,
 }
 
 #[derive(Deserialize)]
@@ -260,6 +365,8 @@ struct ArticulatedFile {
     max_articulation_deg: Num,
     front: HalfFile,
     rear: HalfFile,
+    #[serde(default)]
+    mass: Vec<MassFile>,
 }
 
 impl ArticulatedFile {

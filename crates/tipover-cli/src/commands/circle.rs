@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
-use tipover::circle::CircleSetup;
+use tipover::circle::{CircleSetup, Motion};
 use tipover::paper_index::PaperSetup;
 use tipover::stability::Stability;
 use tipover::vehicle::{Steering, Vehicle};
@@ -45,6 +45,15 @@ pub struct Args {
     /// physical force-angle margins of the stance the index uses.
     #[arg(long, value_enum, default_value_t = Index::Physical)]
     index: Index,
+    /// Speed of the rear axle centre along the circle, m/s (physical index
+    /// only): adds the centripetal acceleration of the centre of gravity to
+    /// the effective gravity. 0 is the quasi-static case.
+    #[arg(long, default_value_t = 0.0)]
+    speed: f64,
+    /// Acceleration along the path, m/s^2, negative when braking (physical
+    /// index only).
+    #[arg(long, default_value_t = 0.0)]
+    accel: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
     format: TableFormat,
@@ -100,6 +109,8 @@ struct Document<'a> {
     kind: &'static str,
     index: Index,
     radius_m: f64,
+    speed_m_s: f64,
+    accel_m_s2: f64,
     rows: &'a [Row],
     failed: &'a [Failure],
 }
@@ -123,6 +134,16 @@ fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
         bail!("--slope {bad}: each slope must be at least 0 and below 90 degrees");
     }
     let phis = args.phi.values();
+    let motion = Motion {
+        speed_m_s: args.speed,
+        accel_m_s2: args.accel,
+    };
+    if !(motion.speed_m_s.is_finite() && motion.accel_m_s2.is_finite()) {
+        bail!("--speed and --accel must be finite numbers");
+    }
+    if args.index == Index::Paper && motion != Motion::STILL {
+        bail!("--speed and --accel apply to the physical index only; the publication's construction is quasi-static");
+    }
     let (physical, paper) = match args.index {
         Index::Physical => (CircleSetup::new(vehicle, radius_m)?, None),
         Index::Paper => {
@@ -140,7 +161,7 @@ fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
         for &phi_deg in &phis {
             let (slope, phi) = (slope_deg.to_radians(), phi_deg.to_radians());
             let result = physical
-                .evaluate(slope, phi)
+                .evaluate_moving(slope, phi, motion)
                 .map_err(|e| e.to_string())
                 .and_then(|s: Stability| match &paper {
                     None => Ok((s.si_roll, s.si_pitch, s)),
@@ -222,6 +243,8 @@ pub fn run(args: &Args) -> Result<()> {
                 kind: file.vehicle.kind_name(),
                 index: args.index,
                 radius_m: args.radius,
+                speed_m_s: args.speed,
+                accel_m_s2: args.accel,
                 rows: &rounded,
                 failed: &failed,
             };

@@ -5,8 +5,11 @@
 //! paths, which are also the vehicle file's keys (angles there in degrees:
 //! `max_steer_rad` is written `max_steer_deg`).
 
+mod added_mass;
 mod articulated;
 mod conventional;
+
+pub use added_mass::{AddedMass, AddedMassError, Body};
 
 pub use articulated::{Articulated, ArticulatedSpec, HalfSpec};
 pub use conventional::{AxleSpec, Conventional, ConventionalSpec, FrontAxleSpec, WheelSteer};
@@ -48,6 +51,9 @@ pub enum Problem {
     /// A kingpin offset that puts the kingpin at or beyond the axle centre.
     #[error("the kingpin offset must be smaller than half the front track")]
     KingpinBeyondCentre,
+    /// An added mass on a body the vehicle does not have.
+    #[error("the body must be `chassis` for a conventional tractor, `front` or `rear` for an articulated one")]
+    WrongBody,
     /// The centre of gravity outside the support polygon in some steering
     /// position: the vehicle would tip over on level ground.
     #[error("the centre of gravity lies outside the support polygon ({0}): the vehicle would tip over on level ground")]
