@@ -5,6 +5,7 @@
 
 mod commands;
 mod output;
+mod progress;
 mod range;
 mod vehicle_io;
 
@@ -27,6 +28,7 @@ struct Cli {
 enum Command {
     Circle(commands::circle::Args),
     Paper(commands::paper::Args),
+    Plot(commands::plot::Args),
     Tilt(commands::tilt::Args),
 }
 
@@ -35,6 +37,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Circle(a) => commands::circle::run(a),
         Command::Paper(a) => commands::paper::run(a),
+        Command::Plot(a) => commands::plot::run(a),
         Command::Tilt(a) => commands::tilt::run(a),
     };
     match result {

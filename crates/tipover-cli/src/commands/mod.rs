@@ -2,4 +2,5 @@
 
 pub mod circle;
 pub mod paper;
+pub mod plot;
 pub mod tilt;

@@ -6,6 +6,10 @@ use anyhow::{Context, Result};
 use serde::Serialize;
 use tipover::mazzetto2013::{self, Table4Cell};
 
+use tipover_plot::{PublishedPoint, Size};
+
+use crate::commands::circle::Index;
+use crate::commands::plot;
 use crate::output::{self, round};
 use crate::vehicle_io;
 
@@ -31,6 +35,15 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = PaperFormat::Text)]
     format: PaperFormat,
+    /// Also write the publication's figures into this folder, for both
+    /// tractors in paper and physical mode, as PNG and SVG:
+    /// fig3-* (top view), fig4-* (SI_roll heatmap), fig5-* (SI_roll curves
+    /// with Table 4's published points).
+    #[arg(long)]
+    figures: Option<std::path::PathBuf>,
+    /// Slope of the Fig. 3 top views, degrees.
+    #[arg(long, default_value_t = 30.0)]
+    figure_slope: f64,
 }
 
 /// Formats of the paper table.
@@ -76,6 +89,53 @@ fn published(tractor: &str, phi_deg: i64, slope_deg: i64) -> Result<Option<f64>>
     Ok(None)
 }
 
+/// The publication's Fig. 3, 4 and 5 for both tractors and both indices.
+fn figures(dir: &std::path::Path, top_view_slope_deg: f64) -> Result<Vec<std::path::PathBuf>> {
+    let articulated =
+        vehicle_io::parse("vehicles/mazzetto2013-articulated.toml", ARTICULATED_TOML)?;
+    let conventional =
+        vehicle_io::parse("vehicles/mazzetto2013-conventional.toml", CONVENTIONAL_TOML)?;
+    let curve_slopes: Vec<f64> = (0..=4).map(|k| f64::from(k) * 10.0).collect();
+    let heat_slopes: Vec<f64> = (0..=80).map(|k| f64::from(k) * 0.5).collect();
+    let phis = plot::full_turn(2.0, "phi step")?;
+    let mut written = Vec::new();
+    for file in [&articulated, &conventional] {
+        let tractor = file.vehicle.kind_name();
+        let mut marks = Vec::new();
+        for phi_deg in [90i64, 270] {
+            for slope_deg in [10i64, 20, 30, 40] {
+                if let Some(si_roll) = published(tractor, phi_deg, slope_deg)? {
+                    marks.push(PublishedPoint {
+                        phi_rad: (phi_deg as f64).to_radians(),
+                        slope_rad: (slope_deg as f64).to_radians(),
+                        si_roll,
+                    });
+                }
+            }
+        }
+        for index in [Index::Paper, Index::Physical] {
+            let mode = plot::index_name(index);
+            let study = plot::Study::new(&file.vehicle, mazzetto2013::RADIUS_M, index)
+                .with_context(|| format!("{tractor} tractor, {mode} index"))?;
+            let what = format!("{tractor}, {mode} index, r = {} m", mazzetto2013::RADIUS_M);
+            let f = study.figures(
+                &what,
+                &curve_slopes,
+                &heat_slopes,
+                &phis,
+                top_view_slope_deg,
+                marks.clone(),
+            )?;
+            let stem = |fig: &str| format!("{fig}-{tractor}-{mode}");
+            let both = plot::FigureFormat::Both;
+            written.extend(plot::write_figure(dir, &stem("fig3"), &f.top_view, Size::SQUARE, both)?);
+            written.extend(plot::write_figure(dir, &stem("fig4"), &f.heatmap, Size::WIDE, both)?);
+            written.extend(plot::write_figure(dir, &stem("fig5"), &f.curves, Size::WIDE, both)?);
+        }
+    }
+    Ok(written)
+}
+
 /// Table 4 computed with the shipped vehicles, with the published values.
 fn table() -> Result<Vec<Cell>> {
     let articulated =
@@ -101,6 +161,11 @@ fn table() -> Result<Vec<Cell>> {
 }
 
 pub fn run(args: &Args) -> Result<()> {
+    if let Some(dir) = &args.figures {
+        plot::check_slopes(&[args.figure_slope], "--figure-slope")?;
+        let written = figures(dir, args.figure_slope)?;
+        plot::report_written(&written);
+    }
     let cells = table()?;
     let mut out = output::open(None)?;
     match args.format {
