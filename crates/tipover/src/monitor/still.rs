@@ -1,12 +1,20 @@
 //! Gyroscope bias estimated while the vehicle stands still.
 //!
-//! Still means, for at least [`STILL_MIN_S`]: the rate about the current bias
-//! estimate is small, the specific force is close to 1 g, the ground speed
-//! (when given) is close to zero, and the direction of the low-passed specific
-//! force has not turned by more than [`STILL_MAX_TURN_RAD`]. The last test is
-//! what keeps a slow, steady tilt (a tilting table) from being learnt as bias:
-//! the gyroscope alone cannot tell the two apart. While still, the bias
-//! estimate follows the raw rate with time constant [`BIAS_TIME_CONSTANT_S`].
+//! Still means: the rate about the current bias estimate is small, the
+//! specific force is close to 1 g, the ground speed (when given) is close to
+//! zero, and the direction of the low-passed specific force has not turned by
+//! more than [`STILL_MAX_TURN_RAD`] since the still period began. The last test
+//! is what keeps a slow, steady tilt (a tilting table) from being learnt as
+//! bias: the gyroscope alone cannot tell the two apart.
+//!
+//! The turn is seen only after a delay (the low-pass, then the threshold), so
+//! the rate is averaged over blocks of [`STILL_BLOCK_S`] and a block is learnt
+//! from only once the block after it has also been still: motion that starts
+//! within a block is detected before the next block ends and discards both.
+//! The delay for a tilt at 1 deg/s is about 0.55 s; tilts slower than about
+//! 0.3 deg/s are detected after more than a block and can be partly learnt.
+//! The estimate is the mean of the learnt blocks, then an exponential average
+//! with time constant [`BIAS_TIME_CONSTANT_S`].
 
 use glam::DVec3;
 
@@ -23,23 +31,28 @@ pub const STILL_MAX_ACCEL_ERROR_M_S2: f64 = 0.5;
 /// Largest ground speed that counts as still, m/s.
 pub const STILL_MAX_SPEED_M_S: f64 = 0.05;
 /// Largest turn of the measured "up" during a still period, rad (0.25 deg):
-/// five times the noise of the low-passed direction with 0.05 m/s^2 of noise,
-/// and reached in 0.25 s by a table tilting at 1 deg/s.
+/// about five times the noise of the low-passed direction with 0.05 m/s^2 of
+/// accelerometer noise at 100 Hz.
 pub const STILL_MAX_TURN_RAD: f64 = 0.25 * core::f64::consts::PI / 180.0;
-/// Time the conditions must hold before the bias is learnt, s.
-pub const STILL_MIN_S: f64 = 0.5;
-/// Time constant of the bias estimate while still, s: long against the
+/// Length of a block of still samples, s: longer than the delay with which a
+/// tilt of 0.3 deg/s or faster is detected.
+pub const STILL_BLOCK_S: f64 = 1.0;
+/// Time constant of the bias estimate once averaged, s: long against the
 /// gyroscope's noise, short against a session.
-pub const BIAS_TIME_CONSTANT_S: f64 = 2.0;
+pub const BIAS_TIME_CONSTANT_S: f64 = 10.0;
 /// Low-pass of the specific force for the direction test, s.
-const DIRECTION_TIME_CONSTANT_S: f64 = 0.2;
+const DIRECTION_TIME_CONSTANT_S: f64 = 0.3;
 
 /// Stillness detector and bias estimate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct BiasEstimator {
     bias_rad_s: DVec3,
+    learnt_blocks: u32,
     direction: LowPass,
     anchor: Option<DVec3>,
+    block_sum: DVec3,
+    block_s: f64,
+    pending: Option<DVec3>,
     still_for_s: f64,
 }
 
@@ -47,8 +60,12 @@ impl BiasEstimator {
     pub(crate) fn new() -> Self {
         Self {
             bias_rad_s: DVec3::ZERO,
+            learnt_blocks: 0,
             direction: LowPass::new(DIRECTION_TIME_CONSTANT_S),
             anchor: None,
+            block_sum: DVec3::ZERO,
+            block_s: 0.0,
+            pending: None,
             still_for_s: 0.0,
         }
     }
@@ -56,7 +73,14 @@ impl BiasEstimator {
     /// Forget the stillness history; keep the bias learnt so far.
     pub(crate) fn restart(&mut self) {
         self.direction.reset();
-        self.anchor = None;
+        self.interrupt(None);
+    }
+
+    fn interrupt(&mut self, anchor: Option<DVec3>) {
+        self.anchor = anchor;
+        self.block_sum = DVec3::ZERO;
+        self.block_s = 0.0;
+        self.pending = None;
         self.still_for_s = 0.0;
     }
 
@@ -65,9 +89,9 @@ impl BiasEstimator {
         self.bias_rad_s
     }
 
-    /// True when the last sample was part of a still period long enough to learn from.
+    /// True when the vehicle has been still long enough to learn from.
     pub(crate) fn is_still(&self) -> bool {
-        self.still_for_s >= STILL_MIN_S
+        self.still_for_s >= 2.0 * STILL_BLOCK_S
     }
 
     /// Feed one sample (body axes) and learn from it if still.
@@ -88,15 +112,29 @@ impl BiasEstimator {
             None => true,
         };
         if !quiet || turned {
-            self.anchor = Some(dir);
-            self.still_for_s = 0.0;
+            self.interrupt(Some(dir));
             return;
         }
         self.still_for_s += dt_s;
-        if self.is_still() {
-            let k = 1.0 - libm::exp(-dt_s / BIAS_TIME_CONSTANT_S);
-            self.bias_rad_s += (rate_rad_s - self.bias_rad_s) * k;
+        self.block_sum += rate_rad_s * dt_s;
+        self.block_s += dt_s;
+        if self.block_s >= STILL_BLOCK_S {
+            let mean = self.block_sum / self.block_s;
+            if let Some(p) = self.pending {
+                self.learn(p);
+            }
+            self.pending = Some(mean);
+            self.block_sum = DVec3::ZERO;
+            self.block_s = 0.0;
         }
+    }
+
+    fn learn(&mut self, block_mean: DVec3) {
+        self.learnt_blocks = self.learnt_blocks.saturating_add(1);
+        let average = 1.0 / self.learnt_blocks as f64;
+        let forget = 1.0 - libm::exp(-STILL_BLOCK_S / BIAS_TIME_CONSTANT_S);
+        let k = average.max(forget);
+        self.bias_rad_s += (block_mean - self.bias_rad_s) * k;
     }
 }
 
@@ -127,6 +165,25 @@ mod tests {
             b.update(DVec3::new(rate, 0.0, 0.0), up, None, 0.01);
         }
         assert!(b.bias_rad_s().length() < 1e-12, "{}", b.bias_rad_s());
+    }
+
+    #[test]
+    fn a_tilt_that_starts_after_standing_does_not_pollute_the_bias() {
+        let bias = DVec3::new(0.004, 0.0, 0.0);
+        let rate = 1f64.to_radians();
+        let mut b = BiasEstimator::new();
+        for i in 0..1000 {
+            let t = i as f64 * 0.01;
+            let a = rate * (t - 3.0).max(0.0);
+            let up = DVec3::new(0.0, a.sin(), a.cos()) * STANDARD_GRAVITY_M_S2;
+            let w = if t >= 3.0 { rate } else { 0.0 };
+            b.update(DVec3::new(w, 0.0, 0.0) + bias, up, None, 0.01);
+        }
+        assert!(
+            (b.bias_rad_s() - bias).length() < 1e-9,
+            "{}",
+            b.bias_rad_s()
+        );
     }
 
     #[test]

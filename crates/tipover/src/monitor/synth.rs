@@ -88,10 +88,13 @@ pub struct SensorModel {
     pub mounting: SensorMounting,
 }
 
-/// Standing on a table that tilts about a horizontal axis at a steady rate.
+/// Standing on a table that holds a slope, then tilts further about a
+/// horizontal axis at a steady rate up to a stop.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TiltTable {
-    /// Level before the table starts to tilt, s.
+    /// Slope of the table at the start, rad, in [0, pi/2).
+    pub start_slope_rad: f64,
+    /// Time at the start slope before the table starts to tilt, s.
     pub still_s: f64,
     /// Tilt rate, rad/s (> 0).
     pub rate_rad_s: f64,
@@ -317,6 +320,12 @@ impl Trace {
                 )?;
                 invalid("heading_rad", t.heading_rad, true, finite)?;
                 invalid(
+                    "start_slope_rad",
+                    t.start_slope_rad,
+                    t.start_slope_rad >= 0.0 && t.start_slope_rad <= t.max_slope_rad,
+                    "must be in [0, max_slope_rad]",
+                )?;
+                invalid(
                     "max_slope_rad",
                     t.max_slope_rad,
                     t.max_slope_rad > 0.0 && t.max_slope_rad < core::f64::consts::FRAC_PI_2,
@@ -411,7 +420,8 @@ impl Trace {
     fn motion(&self, t_s: f64) -> (DQuat, DVec3, Option<f64>) {
         match self.scenario {
             Scenario::Tilt(t) => {
-                let slope = (t.rate_rad_s * (t_s - t.still_s)).clamp(0.0, t.max_slope_rad);
+                let slope = (t.start_slope_rad + t.rate_rad_s * (t_s - t.still_s).max(0.0))
+                    .min(t.max_slope_rad);
                 // Uphill is the nose's direction turned back by the heading:
                 // the body x is world x, so downhill is -(cos h, -sin h).
                 let downhill = DVec3::new(-libm::cos(t.heading_rad), libm::sin(t.heading_rad), 0.0);
