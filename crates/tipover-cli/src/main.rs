@@ -29,6 +29,7 @@ enum Command {
     Circle(commands::circle::Args),
     Paper(commands::paper::Args),
     Plot(commands::plot::Args),
+    Report(commands::report::Args),
     Tilt(commands::tilt::Args),
 }
 
@@ -38,6 +39,7 @@ fn main() -> ExitCode {
         Command::Circle(a) => commands::circle::run(a),
         Command::Paper(a) => commands::paper::run(a),
         Command::Plot(a) => commands::plot::run(a),
+        Command::Report(a) => commands::report::run(a),
         Command::Tilt(a) => commands::tilt::run(a),
     };
     match result {

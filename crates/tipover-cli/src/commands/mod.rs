@@ -3,4 +3,5 @@
 pub mod circle;
 pub mod paper;
 pub mod plot;
+pub mod report;
 pub mod tilt;

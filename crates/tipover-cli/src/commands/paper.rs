@@ -128,9 +128,27 @@ fn figures(dir: &std::path::Path, top_view_slope_deg: f64) -> Result<Vec<std::pa
             )?;
             let stem = |fig: &str| format!("{fig}-{tractor}-{mode}");
             let both = plot::FigureFormat::Both;
-            written.extend(plot::write_figure(dir, &stem("fig3"), &f.top_view, Size::SQUARE, both)?);
-            written.extend(plot::write_figure(dir, &stem("fig4"), &f.heatmap, Size::WIDE, both)?);
-            written.extend(plot::write_figure(dir, &stem("fig5"), &f.curves, Size::WIDE, both)?);
+            written.extend(plot::write_figure(
+                dir,
+                &stem("fig3"),
+                &f.top_view,
+                Size::SQUARE,
+                both,
+            )?);
+            written.extend(plot::write_figure(
+                dir,
+                &stem("fig4"),
+                &f.heatmap,
+                Size::WIDE,
+                both,
+            )?);
+            written.extend(plot::write_figure(
+                dir,
+                &stem("fig5"),
+                &f.curves,
+                Size::WIDE,
+                both,
+            )?);
         }
     }
     Ok(written)

@@ -128,16 +128,51 @@ fn run_circle(a: &CircleArgs) -> Result<Vec<PathBuf>> {
     if max_slope < 1.0 {
         bail!("--slope: the heatmap runs from 0 to the largest slope, which must be at least 1 degree (got {max_slope})");
     }
-    let heat_slopes: Vec<f64> = Sweep { start: 0.0, end: max_slope, step: 0.5 }.values();
+    let heat_slopes: Vec<f64> = Sweep {
+        start: 0.0,
+        end: max_slope,
+        step: 0.5,
+    }
+    .values();
     let study = Study::new(&file.vehicle, a.radius, a.index)
         .with_context(|| format!("circle study of {}", a.vehicle.display()))?;
-    let what = format!("{}, {} index, r = {} m", file.name, index_name(a.index), a.radius);
-    let figures = study.figures(&what, &slopes_deg, &heat_slopes, &phis_deg, a.top_view_slope, Vec::new())?;
+    let what = format!(
+        "{}, {} index, r = {} m",
+        file.name,
+        index_name(a.index),
+        a.radius
+    );
+    let figures = study.figures(
+        &what,
+        &slopes_deg,
+        &heat_slopes,
+        &phis_deg,
+        a.top_view_slope,
+        Vec::new(),
+    )?;
     let stem = stem(&a.vehicle);
     let mut written = Vec::new();
-    written.extend(write_figure(&a.out.out_dir, &format!("{stem}-top-view"), &figures.top_view, Size::SQUARE, a.out.format)?);
-    written.extend(write_figure(&a.out.out_dir, &format!("{stem}-heatmap"), &figures.heatmap, Size::WIDE, a.out.format)?);
-    written.extend(write_figure(&a.out.out_dir, &format!("{stem}-curves"), &figures.curves, Size::WIDE, a.out.format)?);
+    written.extend(write_figure(
+        &a.out.out_dir,
+        &format!("{stem}-top-view"),
+        &figures.top_view,
+        Size::SQUARE,
+        a.out.format,
+    )?);
+    written.extend(write_figure(
+        &a.out.out_dir,
+        &format!("{stem}-heatmap"),
+        &figures.heatmap,
+        Size::WIDE,
+        a.out.format,
+    )?);
+    written.extend(write_figure(
+        &a.out.out_dir,
+        &format!("{stem}-curves"),
+        &figures.curves,
+        Size::WIDE,
+        a.out.format,
+    )?);
     Ok(written)
 }
 
@@ -176,7 +211,12 @@ pub fn full_turn(step_deg: f64, flag: &str) -> Result<Vec<f64>> {
     if !(step_deg > 0.0 && step_deg <= 90.0) {
         bail!("{flag} {step_deg}: the step must be above 0 and at most 90 degrees");
     }
-    let mut v = Sweep { start: 0.0, end: 360.0, step: step_deg }.values();
+    let mut v = Sweep {
+        start: 0.0,
+        end: 360.0,
+        step: step_deg,
+    }
+    .values();
     if v.last().is_some_and(|l| 360.0 - l > 1e-9) {
         v.push(360.0);
     }
@@ -194,8 +234,6 @@ pub struct CircleFigures {
     pub top_view: TopView,
     pub heatmap: Heatmap,
     pub curves: PhiCurves,
-    /// SI_roll on the heatmap's grid, for tables.
-    pub grid: CircleGrid,
 }
 
 impl Study {
@@ -233,7 +271,8 @@ impl Study {
     /// SI_roll on a grid of slopes and angular positions (degrees), with a
     /// progress bar for long grids.
     pub fn grid(&self, slopes_deg: &[f64], phis_deg: &[f64]) -> Result<CircleGrid> {
-        let mut progress = Progress::stderr("circle sweep", (slopes_deg.len() * phis_deg.len()) as u64);
+        let mut progress =
+            Progress::stderr("circle sweep", (slopes_deg.len() * phis_deg.len()) as u64);
         let mut rows = Vec::with_capacity(slopes_deg.len());
         for &slope in slopes_deg {
             let row = phis_deg
@@ -266,7 +305,12 @@ impl Study {
                 Ok(TopViewPosition::new(&stance, s.projected_cg_m, si)?)
             })
             .collect::<Result<Vec<_>>>()?;
-        Ok(TopView::new(title, slope, self.physical.radius_m(), positions)?)
+        Ok(TopView::new(
+            title,
+            slope,
+            self.physical.radius_m(),
+            positions,
+        )?)
     }
 
     /// Top view, heatmap and curves; `what` names vehicle, index and radius.
@@ -283,8 +327,10 @@ impl Study {
             format!("{what}, α = {top_view_slope_deg}°: support polygon every 30°"),
             top_view_slope_deg,
         )?;
-        let grid = self.grid(heat_slopes_deg, phis_deg)?;
-        let heatmap = Heatmap::new(format!("{what}: SI_roll"), grid.clone())?;
+        let heatmap = Heatmap::new(
+            format!("{what}: SI_roll"),
+            self.grid(heat_slopes_deg, phis_deg)?,
+        )?;
         let curves = PhiCurves::new(
             format!("{what}: SI_roll by slope"),
             self.grid(curve_slopes_deg, phis_deg)?,
@@ -294,7 +340,6 @@ impl Study {
             top_view,
             heatmap,
             curves,
-            grid,
         })
     }
 }
@@ -324,17 +369,20 @@ pub fn write_figure(
     size: Size,
     format: FigureFormat,
 ) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create folder {}", dir.display()))?;
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create folder {}", dir.display()))?;
     let mut written = Vec::new();
     if matches!(format, FigureFormat::Png | FigureFormat::Both) {
         let path = dir.join(format!("{stem}.png"));
-        let bytes = render_png(figure, size).with_context(|| format!("drawing {}", path.display()))?;
+        let bytes =
+            render_png(figure, size).with_context(|| format!("drawing {}", path.display()))?;
         std::fs::write(&path, bytes).with_context(|| format!("cannot write {}", path.display()))?;
         written.push(path);
     }
     if matches!(format, FigureFormat::Svg | FigureFormat::Both) {
         let path = dir.join(format!("{stem}.svg"));
-        let text = render_svg(figure, size).with_context(|| format!("drawing {}", path.display()))?;
+        let text =
+            render_svg(figure, size).with_context(|| format!("drawing {}", path.display()))?;
         std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
         written.push(path);
     }

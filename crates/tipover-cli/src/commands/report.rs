@@ -1,0 +1,534 @@
+//! `tipover report`: one self-contained HTML page about a vehicle (or two,
+//! side by side): its data, its stability map, the circle study and the
+//! minima. Figures are inline SVG; the page loads nothing from anywhere.
+//!
+//! The page is well-formed XML (XHTML syntax: every element closed, text
+//! escaped), so that tests can parse it.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use tipover::file::VehicleFile;
+use tipover::stability;
+use tipover::vehicle::Vehicle;
+use tipover::{DVec3, STANDARD_GRAVITY_M_S2};
+use tipover_plot::{render_svg, Figure, Heatmap, PhiCurves, Size, StabilityMap};
+
+use crate::commands::circle::Index;
+use crate::commands::plot::{self, Study};
+use crate::progress::Progress;
+use crate::vehicle_io;
+
+/// An HTML page that shows a vehicle's stability at a glance, to open offline.
+///
+/// Sections: the vehicle's data (masses, centre of gravity, tracks,
+/// wheelbase), its stability map (static overturn angle against heading),
+/// the circle study at one radius (SI_roll curves per slope and a heatmap
+/// over slope and angular position, physical index), a table of minima and
+/// where they occur and, with `--compare`, the two vehicles side by side
+/// with their differences. Angles in degrees, lengths in metres.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Vehicle file (TOML; see vehicles/README.md).
+    #[arg(long)]
+    vehicle: PathBuf,
+    /// A second vehicle file, shown beside the first with the differences.
+    #[arg(long)]
+    compare: Option<PathBuf>,
+    /// Radius of the circle study, metres. Default: 5 m (the publication's),
+    /// or 1.25 times the largest minimum turning radius, rounded up to 0.5 m,
+    /// where a vehicle cannot turn on 5 m.
+    #[arg(long)]
+    radius: Option<f64>,
+    /// The HTML file to write.
+    #[arg(long)]
+    output: PathBuf,
+}
+
+/// Slopes of the circle curves and of the minima table, degrees.
+const CURVE_SLOPES_DEG: [f64; 5] = [0.0, 10.0, 20.0, 30.0, 40.0];
+/// The heatmap's grid: coarser than `tipover plot` so the page stays small.
+const HEAT_PHI_STEP_DEG: f64 = 5.0;
+const HEAT_SLOPE_STEP_DEG: f64 = 1.0;
+/// Steps of the search for the slope at which the circle first tips.
+const CRITICAL_SLOPE_STEP_DEG: f64 = 0.5;
+const CRITICAL_PHI_STEP_DEG: f64 = 2.0;
+/// Radius used when every vehicle can turn on it (the publication's), m.
+const DEFAULT_RADIUS_M: f64 = 5.0;
+
+/// One number of the comparison, SI converted for display.
+struct Quantity {
+    label: String,
+    unit: &'static str,
+    value: f64,
+    decimals: usize,
+}
+
+/// Everything the page shows about one vehicle.
+struct Assessed {
+    name: String,
+    path: String,
+    kind: &'static str,
+    source: Option<String>,
+    data: Vec<Quantity>,
+    minima: Vec<Quantity>,
+    /// Where each minimum occurs, by the label of its quantity.
+    where_: Vec<(String, String)>,
+    curves: PhiCurves,
+    heatmap: Heatmap,
+}
+
+pub fn run(args: &Args) -> Result<()> {
+    let mut files = vec![(args.vehicle.clone(), vehicle_io::load(&args.vehicle)?)];
+    if let Some(other) = &args.compare {
+        files.push((other.clone(), vehicle_io::load(other)?));
+    }
+    let radius_m = match args.radius {
+        Some(r) if !(r.is_finite() && r > 0.0) => {
+            bail!("--radius {r}: the radius must be a positive number of metres")
+        }
+        Some(r) => r,
+        None => default_radius(files.iter().map(|(_, f)| &f.vehicle)),
+    };
+    let mut progress = Progress::stderr("report", files.len() as u64);
+    let mut assessed = Vec::new();
+    for (path, file) in &files {
+        assessed.push(
+            assess(path, file, radius_m)
+                .with_context(|| format!("assessing {}", path.display()))?,
+        );
+        progress.advance(1);
+    }
+    progress.finish();
+    let series = files
+        .iter()
+        .map(|(_, f)| plot::map_series(&f.name, &f.vehicle, 2.0))
+        .collect::<Result<Vec<_>>>()?;
+    let map = StabilityMap::new("Stability map: static overturn angle by heading", series)?;
+    let html = page(&assessed, &map, radius_m)?;
+    let mut out = crate::output::open(Some(&args.output))?;
+    out.write_all(html.as_bytes())
+        .and_then(|()| out.flush())
+        .with_context(|| format!("cannot write {}", args.output.display()))?;
+    plot::report_written(std::slice::from_ref(&args.output));
+    Ok(())
+}
+
+/// 5 m, or 1.25 times the largest minimum turning radius rounded up to 0.5 m.
+fn default_radius<'a>(vehicles: impl Iterator<Item = &'a Vehicle>) -> f64 {
+    let min = vehicles
+        .map(Vehicle::min_turn_radius_m)
+        .fold(0.0f64, f64::max);
+    if min <= DEFAULT_RADIUS_M {
+        DEFAULT_RADIUS_M
+    } else {
+        (min * 1.25 * 2.0).ceil() / 2.0
+    }
+}
+
+fn q(label: impl Into<String>, unit: &'static str, value: f64, decimals: usize) -> Quantity {
+    Quantity {
+        label: label.into(),
+        unit,
+        value,
+        decimals,
+    }
+}
+
+fn assess(path: &Path, file: &VehicleFile, radius_m: f64) -> Result<Assessed> {
+    let v = &file.vehicle;
+    let stance = v.stance_straight();
+    let mut data = vec![q("total mass", "kg", v.mass_kg(), 0)];
+    match v {
+        Vehicle::Conventional(c) => {
+            let s = c.spec();
+            data.push(q("wheelbase", "m", s.wheelbase_m, 3));
+            data.push(q("front track", "m", s.front_axle.track_m, 3));
+            data.push(q("rear track", "m", s.rear_axle.track_m, 3));
+            data.push(q("front tyre width", "m", s.front_axle.tyre_width_m, 3));
+            data.push(q("rear tyre width", "m", s.rear_axle.tyre_width_m, 3));
+            data.push(q("steering limit", "°", s.max_steer_rad.to_degrees(), 1));
+        }
+        Vehicle::Articulated(a) => {
+            let s = a.spec();
+            data.push(q("front half mass", "kg", s.front.mass_kg, 0));
+            data.push(q("rear half mass", "kg", s.rear.mass_kg, 0));
+            data.push(q(
+                "wheelbase (axle to joint to axle, straight)",
+                "m",
+                s.front.joint_to_axle_m + s.rear.joint_to_axle_m,
+                3,
+            ));
+            data.push(q("front track", "m", s.front.track_m, 3));
+            data.push(q("rear track", "m", s.rear.track_m, 3));
+            data.push(q("front tyre width", "m", s.front.tyre_width_m, 3));
+            data.push(q("rear tyre width", "m", s.rear.tyre_width_m, 3));
+            data.push(q(
+                "articulation limit",
+                "°",
+                s.max_articulation_rad.to_degrees(),
+                1,
+            ));
+        }
+    }
+    data.push(q(
+        "centre of gravity, forward of the rear axle",
+        "m",
+        stance.cg_m.x,
+        3,
+    ));
+    data.push(q(
+        "centre of gravity, left of the centre line",
+        "m",
+        stance.cg_m.y,
+        3,
+    ));
+    data.push(q("centre of gravity, height", "m", stance.cg_m.z, 3));
+    data.push(q(
+        "minimum turning radius (rear axle centre)",
+        "m",
+        v.min_turn_radius_m(),
+        2,
+    ));
+
+    let m = tipover::overturn::map_minima(&stance)?;
+    let level = stability::evaluate(&stance, DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_M_S2))?;
+    let mut minima = vec![
+        q(
+            "lateral static overturn angle",
+            "°",
+            m.lateral.angle_rad.to_degrees(),
+            1,
+        ),
+        q(
+            "longitudinal static overturn angle",
+            "°",
+            m.longitudinal.angle_rad.to_degrees(),
+            1,
+        ),
+        q(
+            "roll tilt margin, level ground",
+            "°",
+            level.roll_margin_rad().to_degrees(),
+            1,
+        ),
+        q(
+            "pitch tilt margin, level ground",
+            "°",
+            level.pitch_margin_rad().to_degrees(),
+            1,
+        ),
+    ];
+    let mut where_ = vec![
+        (
+            minima[0].label.clone(),
+            format!(
+                "heading {:.0}° from uphill, about the {} edge",
+                m.lateral_heading_rad.to_degrees(),
+                m.lateral.edge.name()
+            ),
+        ),
+        (
+            minima[1].label.clone(),
+            format!(
+                "heading {:.0}° from uphill, about the {} edge",
+                m.longitudinal_heading_rad.to_degrees(),
+                m.longitudinal.edge.name()
+            ),
+        ),
+    ];
+
+    let study = Study::new(v, radius_m, Index::Physical)?;
+    let phis = plot::full_turn(HEAT_PHI_STEP_DEG, "phi step")?;
+    let curve_grid = study.grid(&CURVE_SLOPES_DEG, &plot::full_turn(2.0, "phi step")?)?;
+    for (k, slope) in CURVE_SLOPES_DEG.iter().enumerate().skip(1) {
+        let row = &curve_grid.si_roll()[k];
+        let (i, si) =
+            row.iter().enumerate().fold(
+                (0, f64::INFINITY),
+                |b, (i, s)| if *s < b.1 { (i, *s) } else { b },
+            );
+        let label = format!("lowest SI_roll on the circle, α = {slope:.0}°");
+        where_.push((
+            label.clone(),
+            format!("φ = {:.0}°", curve_grid.phis_rad()[i].to_degrees()),
+        ));
+        minima.push(q(label, "%", si, 1));
+    }
+    let critical = critical_slope(&study)?;
+    let label = "slope at which the circle first tips (SI_roll 0)".to_string();
+    match critical {
+        Some((slope, phi)) => {
+            where_.push((label.clone(), format!("φ = {phi:.0}°")));
+            minima.push(q(label, "°", slope, 1));
+        }
+        None => where_.push((label, "not below 89.5°".into())),
+    }
+    let heat_slopes: Vec<f64> = (0..=(40.0 / HEAT_SLOPE_STEP_DEG) as usize)
+        .map(|k| k as f64 * HEAT_SLOPE_STEP_DEG)
+        .collect();
+    let heatmap = Heatmap::new(
+        format!("{}: SI_roll, r = {radius_m} m", file.name),
+        study.grid(&heat_slopes, &phis)?,
+    )?;
+    let curves = PhiCurves::new(
+        format!("{}: SI_roll by slope, r = {radius_m} m", file.name),
+        curve_grid,
+        Vec::new(),
+    )?;
+    Ok(Assessed {
+        name: file.name.clone(),
+        path: path.display().to_string(),
+        kind: v.kind_name(),
+        source: file.source.clone(),
+        data,
+        minima,
+        where_,
+        curves,
+        heatmap,
+    })
+}
+
+/// The smallest slope (degrees, on a 0.5 degree grid) at which SI_roll
+/// reaches 0 somewhere on the circle, and where; none below 90 degrees.
+fn critical_slope(study: &Study) -> Result<Option<(f64, f64)>> {
+    let phis = plot::full_turn(CRITICAL_PHI_STEP_DEG, "phi step")?;
+    let n = (89.5 / CRITICAL_SLOPE_STEP_DEG) as usize;
+    for k in 1..=n {
+        let slope = k as f64 * CRITICAL_SLOPE_STEP_DEG;
+        for &phi in &phis {
+            let (_, si) = study.evaluate(slope.to_radians(), phi.to_radians())?;
+            if si <= 0.0 {
+                return Ok(Some((slope, phi)));
+            }
+        }
+    }
+    Ok(None)
+}
+
+/// Text for HTML and XML: `&`, `<`, `>` and quotes escaped.
+fn esc(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+fn svg(figure: &impl Figure, size: Size) -> Result<String> {
+    let s = render_svg(figure, size)?;
+    // Make the figure scale with the page: keep its viewBox, drop its fixed size.
+    Ok(s.replacen(
+        &format!(
+            "<svg width=\"{}\" height=\"{}\"",
+            size.width_px, size.height_px
+        ),
+        "<svg class=\"figure\"",
+        1,
+    ))
+}
+
+const STYLE: &str = "
+body { font-family: sans-serif; max-width: 1400px; margin: 1em auto; padding: 0 1em; color: #222; }
+h1 { font-size: 1.5em; } h2 { border-bottom: 1px solid #bbb; padding-bottom: 0.2em; margin-top: 1.6em; }
+table { border-collapse: collapse; margin: 0.5em 0; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; }
+.side { display: flex; flex-wrap: wrap; gap: 1em; }
+.side > div { flex: 1 1 600px; min-width: 0; }
+svg.figure { width: 100%; height: auto; }
+.worse { color: #b2182b; } .better { color: #2166ac; }
+p.note { color: #555; font-size: 0.9em; }
+";
+
+fn page(vs: &[Assessed], map: &StabilityMap, radius_m: f64) -> Result<String> {
+    let mut h = String::new();
+    let names: Vec<String> = vs.iter().map(|v| esc(&v.name)).collect();
+    let title = format!("tipover report: {}", names.join(" compared with "));
+    h.push_str(
+        "<!DOCTYPE html>\n<html xmlns=\"http://www.w3.org/1999/xhtml\" lang=\"en\">\n<head>\n",
+    );
+    h.push_str("<meta charset=\"utf-8\"/>\n");
+    let _ = writeln!(h, "<title>{title}</title>");
+    let _ = writeln!(h, "<style>{STYLE}</style>\n</head>\n<body>");
+    let _ = writeln!(h, "<h1>{title}</h1>");
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">Quasi-static rollover stability computed by tipover {}. \
+         Angles in degrees, lengths in metres, masses in kilograms; SI_roll in percent \
+         (100 on level ground, 0 at tipping).</p>",
+        env!("CARGO_PKG_VERSION")
+    );
+
+    // Vehicle data.
+    h.push_str("<section id=\"vehicle\">\n<h2>Vehicle</h2>\n<table>\n<tr><th>quantity</th>");
+    for v in vs {
+        let _ = write!(h, "<th>{}</th>", esc(&v.name));
+    }
+    h.push_str("</tr>\n");
+    let text_row = |h: &mut String, label: &str, f: &dyn Fn(&Assessed) -> String| {
+        let _ = write!(h, "<tr><td>{label}</td>");
+        for v in vs {
+            let _ = write!(h, "<td>{}</td>", esc(&f(v)));
+        }
+        h.push_str("</tr>\n");
+    };
+    text_row(&mut h, "file", &|v| v.path.clone());
+    text_row(&mut h, "kind", &|v| v.kind.to_string());
+    text_row(&mut h, "source", &|v| {
+        v.source.clone().unwrap_or_else(|| "-".into())
+    });
+    quantity_rows(&mut h, vs, |v| &v.data);
+    h.push_str("</table>\n</section>\n");
+
+    // Stability map.
+    h.push_str("<section id=\"stability-map\">\n<h2>Stability map</h2>\n");
+    h.push_str(
+        "<p class=\"note\">The slope of a plane on which the vehicle, standing straight, \
+         tips over, for each heading of its nose from uphill (anticlockwise). The dots and \
+         squares mark the smallest lateral and longitudinal overturn angles.</p>\n",
+    );
+    h.push_str(&svg(map, Size::MAP)?);
+    h.push_str("\n</section>\n");
+
+    // Circle study.
+    let _ = writeln!(
+        h,
+        "<section id=\"circle\">\n<h2>Circle study, r = {radius_m} m</h2>\n\
+         <p class=\"note\">The rear axle centre runs anticlockwise round a circle of radius \
+         {radius_m} m on a plane of slope α; φ is its angular position, 90° at the lowest \
+         point and 270° at the highest. Physical index (steady turning, no slip).</p>"
+    );
+    h.push_str("<div class=\"side\">\n");
+    for v in vs {
+        h.push_str("<div>\n");
+        h.push_str(&svg(&v.curves, Size::WIDE)?);
+        h.push('\n');
+        h.push_str(&svg(&v.heatmap, Size::WIDE)?);
+        h.push_str("\n</div>\n");
+    }
+    h.push_str("</div>\n</section>\n");
+
+    // Minima.
+    h.push_str("<section id=\"minima\">\n<h2>Minima</h2>\n<table>\n<tr><th>quantity</th>");
+    for v in vs {
+        let _ = write!(h, "<th>{}</th><th>where</th>", esc(&v.name));
+    }
+    h.push_str("</tr>\n");
+    let labels: Vec<String> = vs[0].minima.iter().map(|m| m.label.clone()).collect();
+    let mut all_labels = labels.clone();
+    for v in vs.iter().skip(1) {
+        for m in &v.minima {
+            if !all_labels.contains(&m.label) {
+                all_labels.push(m.label.clone());
+            }
+        }
+    }
+    for w in vs.iter().flat_map(|v| v.where_.iter()) {
+        if !all_labels.contains(&w.0) {
+            all_labels.push(w.0.clone());
+        }
+    }
+    for label in &all_labels {
+        let _ = write!(h, "<tr><td>{}</td>", esc(label));
+        for v in vs {
+            let value = v
+                .minima
+                .iter()
+                .find(|m| &m.label == label)
+                .map_or("-".to_string(), |m| {
+                    format!("{:.*} {}", m.decimals, m.value, m.unit)
+                });
+            let place = v
+                .where_
+                .iter()
+                .find(|w| &w.0 == label)
+                .map_or("", |w| w.1.as_str());
+            let _ = write!(
+                h,
+                "<td class=\"num\">{}</td><td>{}</td>",
+                esc(&value),
+                esc(place)
+            );
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n</section>\n");
+
+    // Comparison.
+    if let [a, b] = vs {
+        h.push_str("<section id=\"comparison\">\n<h2>Comparison</h2>\n");
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">Second minus first. For the stability quantities, blue marks \
+             the more stable vehicle's side of the difference, red the less stable.</p>\n\
+             <table>\n<tr><th>quantity</th><th>{}</th><th>{}</th><th>difference</th></tr>",
+            esc(&a.name),
+            esc(&b.name)
+        );
+        for (qa, stability_measure) in a
+            .data
+            .iter()
+            .map(|q| (q, false))
+            .chain(a.minima.iter().map(|q| (q, true)))
+        {
+            let Some(qb) = b.data.iter().chain(&b.minima).find(|q| q.label == qa.label) else {
+                continue;
+            };
+            let d = qb.value - qa.value;
+            let class = match (stability_measure, d) {
+                (true, d) if d > 0.0 => " better",
+                (true, d) if d < 0.0 => " worse",
+                _ => "",
+            };
+            let _ = writeln!(
+                h,
+                "<tr><td>{}</td><td class=\"num\">{:.*} {u}</td><td class=\"num\">{:.*} {u}</td>\
+                 <td class=\"num{class}\">{:+.*} {u}</td></tr>",
+                esc(&qa.label),
+                qa.decimals,
+                qa.value,
+                qb.decimals,
+                qb.value,
+                qa.decimals,
+                d,
+                u = esc(qa.unit),
+            );
+        }
+        h.push_str("</table>\n</section>\n");
+    }
+    h.push_str("</body>\n</html>\n");
+    Ok(h)
+}
+
+/// One row per quantity of the first vehicle, values of each vehicle.
+fn quantity_rows(h: &mut String, vs: &[Assessed], of: impl Fn(&Assessed) -> &Vec<Quantity>) {
+    let mut labels: Vec<(String, &'static str)> = Vec::new();
+    for v in vs {
+        for q in of(v) {
+            if !labels.iter().any(|(l, _)| l == &q.label) {
+                labels.push((q.label.clone(), q.unit));
+            }
+        }
+    }
+    for (label, unit) in labels {
+        let _ = write!(h, "<tr><td>{} ({})</td>", esc(&label), esc(unit));
+        for v in vs {
+            let cell = of(v)
+                .iter()
+                .find(|q| q.label == label)
+                .map_or("-".to_string(), |q| format!("{:.*}", q.decimals, q.value));
+            let _ = write!(h, "<td class=\"num\">{cell}</td>");
+        }
+        h.push_str("</tr>\n");
+    }
+}
