@@ -155,8 +155,9 @@ fn assess(path: &Path, file: &VehicleFile, radius_m: f64) -> Result<Assessed> {
             let s = a.spec();
             data.push(q("front half mass", "kg", s.front.mass_kg, 0));
             data.push(q("rear half mass", "kg", s.rear.mass_kg, 0));
+            // Straight: rear axle to joint to front axle.
             data.push(q(
-                "wheelbase (axle to joint to axle, straight)",
+                "wheelbase",
                 "m",
                 s.front.joint_to_axle_m + s.rear.joint_to_axle_m,
                 3,
@@ -292,17 +293,22 @@ fn assess(path: &Path, file: &VehicleFile, radius_m: f64) -> Result<Assessed> {
 }
 
 /// The smallest slope (degrees, on a 0.5 degree grid) at which SI_roll
-/// reaches 0 somewhere on the circle, and where; none below 90 degrees.
+/// reaches 0 somewhere on the circle, and where it is lowest there; none
+/// below 90 degrees.
 fn critical_slope(study: &Study) -> Result<Option<(f64, f64)>> {
     let phis = plot::full_turn(CRITICAL_PHI_STEP_DEG, "phi step")?;
     let n = (89.5 / CRITICAL_SLOPE_STEP_DEG) as usize;
     for k in 1..=n {
         let slope = k as f64 * CRITICAL_SLOPE_STEP_DEG;
+        let mut lowest = (f64::INFINITY, 0.0);
         for &phi in &phis {
             let (_, si) = study.evaluate(slope.to_radians(), phi.to_radians())?;
-            if si <= 0.0 {
-                return Ok(Some((slope, phi)));
+            if si < lowest.0 {
+                lowest = (si, phi);
             }
+        }
+        if lowest.0 <= 0.0 {
+            return Ok(Some((slope, lowest.1)));
         }
     }
     Ok(None)
@@ -345,7 +351,7 @@ th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
 .side { display: flex; flex-wrap: wrap; gap: 1em; }
 .side > div { flex: 1 1 600px; min-width: 0; }
-svg.figure { width: 100%; height: auto; }
+svg.figure { width: 100%; height: auto; }\n#stability-map svg.figure { max-width: 1000px; }
 .worse { color: #b2182b; } .better { color: #2166ac; }
 p.note { color: #555; font-size: 0.9em; }
 ";
@@ -469,8 +475,9 @@ fn page(vs: &[Assessed], map: &StabilityMap, radius_m: f64) -> Result<String> {
         h.push_str("<section id=\"comparison\">\n<h2>Comparison</h2>\n");
         let _ = writeln!(
             h,
-            "<p class=\"note\">Second minus first. For the stability quantities, blue marks \
-             the more stable vehicle's side of the difference, red the less stable.</p>\n\
+            "<p class=\"note\">Second minus first. For the stability measures, a blue \
+             difference means the second vehicle is the more stable, a red one the less \
+             stable.</p>\n\
              <table>\n<tr><th>quantity</th><th>{}</th><th>{}</th><th>difference</th></tr>",
             esc(&a.name),
             esc(&b.name)
