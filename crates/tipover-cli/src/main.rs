@@ -27,6 +27,8 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     Circle(commands::circle::Args),
+    ImuSim(commands::imu_sim::Args),
+    Monitor(commands::monitor::Args),
     Paper(commands::paper::Args),
     Plot(commands::plot::Args),
     Report(commands::report::Args),
@@ -37,6 +39,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Circle(a) => commands::circle::run(a),
+        Command::ImuSim(a) => commands::imu_sim::run(a),
+        Command::Monitor(a) => commands::monitor::run(a),
         Command::Paper(a) => commands::paper::run(a),
         Command::Plot(a) => commands::plot::run(a),
         Command::Report(a) => commands::report::run(a),

@@ -1,6 +1,8 @@
 //! One module a subcommand.
 
 pub mod circle;
+pub mod imu_sim;
+pub mod monitor;
 pub mod paper;
 pub mod plot;
 pub mod report;
