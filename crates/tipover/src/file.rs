@@ -15,7 +15,7 @@ use toml::Spanned;
 
 use crate::vehicle::{
     AddedMass, AddedMassError, ArticulatedSpec, AxleSpec, Body, CgSpec, ConventionalSpec,
-    FrontAxleSpec, HalfSpec, Vehicle, VehicleError,
+    FrontAxleSpec, HalfSpec, PivotSpec, Vehicle, VehicleError,
 };
 
 /// A vehicle read from a file.
@@ -244,6 +244,14 @@ struct AxleFile {
     track_m: Num,
     tyre_width_m: Num,
     kingpin_offset_m: Option<Num>,
+    pivot: Option<PivotFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PivotFile {
+    height_m: Num,
+    stop_deg: Option<Num>,
 }
 
 impl AxleFile {
@@ -252,6 +260,8 @@ impl AxleFile {
             "track_m" => self.track_m.span(),
             "tyre_width_m" => self.tyre_width_m.span(),
             "kingpin_offset_m" => self.kingpin_offset_m.as_ref()?.span(),
+            "pivot.height_m" => self.pivot.as_ref()?.height_m.span(),
+            "pivot.stop_rad" => self.pivot.as_ref()?.stop_deg.as_ref()?.span(),
             _ => return None,
         })
     }
@@ -296,6 +306,10 @@ impl ConventionalFile {
                     .kingpin_offset_m
                     .as_ref()
                     .map_or(0.0, |v| *v.get_ref()),
+                pivot: self.front_axle.pivot.as_ref().map(|p| PivotSpec {
+                    height_m: *p.height_m.get_ref(),
+                    stop_rad: p.stop_deg.as_ref().map(|d| d.get_ref().to_radians()),
+                }),
             },
             rear_axle: AxleSpec {
                 track_m: *self.rear_axle.track_m.get_ref(),

@@ -24,7 +24,7 @@
 //!     wheelbase_m: 2.0,
 //!     max_steer_rad: 0.7,
 //!     cg: CgSpec { forward_m: 0.8, left_m: 0.0, height_m: 0.7 },
-//!     front_axle: FrontAxleSpec { track_m: 1.0, tyre_width_m: 0.2, kingpin_offset_m: 0.0 },
+//!     front_axle: FrontAxleSpec { track_m: 1.0, tyre_width_m: 0.2, kingpin_offset_m: 0.0, pivot: None },
 //!     rear_axle: AxleSpec { track_m: 1.0, tyre_width_m: 0.2 },
 //! };
 //! let tractor = Vehicle::conventional(spec).unwrap();
@@ -48,6 +48,7 @@ pub mod mazzetto2013;
 pub mod monitor;
 pub mod overturn;
 pub mod paper_index;
+mod pivot;
 pub mod stability;
 pub mod stance;
 pub mod support_polygon;

@@ -77,6 +77,8 @@ pub struct Stability {
     /// P: where the line through the centre of gravity along the effective
     /// gravity meets the plane, plane coordinates, m.
     pub projected_cg_m: DVec2,
+    /// The support the values refer to.
+    pub phase: SupportPhase,
 }
 
 impl Stability {
@@ -141,37 +143,33 @@ pub fn evaluate(stance: &Stance, gravity_m_s2: DVec3) -> Result<Stability, Stabi
     Support::new(stance)?.evaluate(gravity_m_s2)
 }
 
-/// One edge of a [`Support`], with what does not change with gravity.
+/// One ground edge of a [`Support`], with what does not change with gravity.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct SupportEdge {
-    edge: Edge,
-    side: EdgeSide,
+pub(crate) struct SupportEdge {
+    pub(crate) edge: Edge,
+    pub(crate) side: EdgeSide,
     /// d_i(P0): inward distance of the centre of gravity's foot, m (> 0).
-    d0_m: f64,
+    pub(crate) d0_m: f64,
 }
 
-/// A stance's support polygon with its edges classified and the centre of
-/// gravity's distances to them: everything the indices need that does not
-/// depend on gravity. A rigid stance moved on the plane keeps it, so a sweep
-/// or a monitor builds it once per steering state and evaluates it in the
-/// stance's own frame.
+/// The ground edges in force and the centre of gravity they hold.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Support {
-    polygon: SupportPolygon,
+pub(crate) struct GroundEdges {
     edges: [SupportEdge; MAX_VERTICES],
-    cg_m: DVec3,
+    len: usize,
+    pub(crate) cg_m: DVec3,
 }
 
-impl Support {
-    /// Build and check: the centre of gravity above the plane and its foot
-    /// strictly inside the polygon, which has lateral and front/rear edges.
-    pub fn new(stance: &Stance) -> Result<Self, StabilityError> {
-        let polygon = SupportPolygon::from_contacts(&stance.contacts)?;
-        let h = stance.cg_m.z;
-        if !(h.is_finite() && h > 0.0) {
-            return Err(StabilityError::CgNotAboveGround { height_m: h });
-        }
-        let p0 = stance.cg_m.truncate();
+impl GroundEdges {
+    /// The edges of `polygon` for which `keep(side)`, checked to have the
+    /// centre of gravity's foot strictly inside.
+    pub(crate) fn new(
+        polygon: &SupportPolygon,
+        cg_m: DVec3,
+        longitudinal: DVec2,
+        keep: impl Fn(EdgeSide) -> bool,
+    ) -> Result<Self, StabilityError> {
+        let p0 = cg_m.truncate();
         let blank = SupportEdge {
             edge: Edge {
                 start: DVec2::ZERO,
@@ -182,17 +180,109 @@ impl Support {
             d0_m: 1.0,
         };
         let mut edges = [blank; MAX_VERTICES];
-        let (mut lateral, mut other) = (false, false);
-        for (slot, edge) in edges.iter_mut().zip(polygon.edges()) {
+        let mut len = 0;
+        for edge in polygon.edges() {
+            let side = EdgeSide::classify(edge.inward, longitudinal);
+            if !keep(side) {
+                continue;
+            }
             let d0_m = edge.distance_m(p0);
             if !(d0_m > 0.0) {
                 return Err(StabilityError::CgOutsideSupport { outside_m: -d0_m });
             }
-            let side = EdgeSide::classify(edge.inward, stance.longitudinal);
-            lateral |= side.is_lateral();
-            other |= !side.is_lateral();
-            *slot = SupportEdge { edge, side, d0_m };
+            edges[len] = SupportEdge { edge, side, d0_m };
+            len += 1;
         }
+        Ok(Self { edges, len, cg_m })
+    }
+
+    pub(crate) fn edges(&self) -> &[SupportEdge] {
+        &self.edges[..self.len]
+    }
+
+    /// Offer every edge's SI and margin for the projection `p` under `g`.
+    #[inline]
+    fn scan(&self, p: DVec2, g: DVec3, roll: &mut Best, pitch: &mut Best) {
+        let h = self.cg_m.z;
+        for e in self.edges() {
+            let target = if e.side.is_lateral() {
+                &mut *roll
+            } else {
+                &mut *pitch
+            };
+            let gw = g.truncate().dot(e.edge.inward);
+            target.offer(
+                e.edge.distance_m(p),
+                e.d0_m,
+                e.side,
+                None,
+                margin_vectors(e.d0_m, h, gw, g.z),
+            );
+        }
+    }
+
+    /// Indices and margins of these edges alone under `g`.
+    pub(crate) fn evaluate(
+        &self,
+        g: DVec3,
+        phase: SupportPhase,
+    ) -> Result<Stability, StabilityError> {
+        check_gravity(g)?;
+        let p = project(self.cg_m, g);
+        let (mut roll, mut pitch) = (Best::new(), Best::new());
+        self.scan(p, g, &mut roll, &mut pitch);
+        finish(&roll, &pitch, p, phase)
+    }
+}
+
+/// Which support is in force (SPEC section 9: the pivoting front axle).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SupportPhase {
+    /// A rigid chassis on four wheels (no pivot).
+    Rigid,
+    /// The front axle free on its pivot: the rear contacts, the pivot and the
+    /// front axle line.
+    AxleFree,
+    /// The front axle against its stop after the body rolled toward this side:
+    /// that side's rear wheel and both front wheels.
+    AxleAtStop(EdgeSide),
+}
+
+/// A stance's support with everything the indices need that does not depend
+/// on gravity: the support polygon, its edges classified, the centre of
+/// gravity's distances to them and, with a pivoting front axle, the tipping
+/// axes through the pivot and the configurations at the axle's stops. A
+/// stance moved rigidly on the plane keeps it, so a sweep or a monitor builds
+/// it once per steering state and evaluates it in the stance's own frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Support {
+    polygon: SupportPolygon,
+    longitudinal: DVec2,
+    ground: GroundEdges,
+    pivot: Option<crate::pivot::PivotSupport>,
+}
+
+impl Support {
+    /// Build and check: the centre of gravity above the plane and its foot
+    /// strictly inside the support, which has lateral and front/rear edges.
+    pub fn new(stance: &Stance) -> Result<Self, StabilityError> {
+        let polygon = SupportPolygon::from_contacts(&stance.contacts)?;
+        let h = stance.cg_m.z;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(StabilityError::CgNotAboveGround { height_m: h });
+        }
+        // With a free front axle the pair of axes through the pivot bounds the
+        // support as well. The four-wheel polygon's edges stay: body and axle
+        // can still tip together about them (the uphill front wheel lifting
+        // with the rear), which binds first when the pivot is so high that
+        // its axes lean far inward above the centre of gravity's section.
+        let ground = GroundEdges::new(&polygon, stance.cg_m, stance.longitudinal, |_| true)?;
+        let pivot = match &stance.pivot {
+            Some(p) => Some(crate::pivot::PivotSupport::new(stance, p)?),
+            None => None,
+        };
+        let lateral = ground.edges().iter().any(|e| e.side.is_lateral());
+        let other = ground.edges().iter().any(|e| !e.side.is_lateral());
         if !(lateral && other) {
             return Err(StabilityError::NoEdgeOfClass(if lateral {
                 "front or rear"
@@ -202,51 +292,98 @@ impl Support {
         }
         Ok(Self {
             polygon,
-            edges,
-            cg_m: stance.cg_m,
+            longitudinal: stance.longitudinal,
+            ground,
+            pivot,
         })
     }
 
-    /// The support polygon.
+    /// The four-wheel support polygon (with a free pivot, the support in force
+    /// is narrower: see [`SupportPhase`]).
     pub fn polygon(&self) -> &SupportPolygon {
         &self.polygon
     }
 
     /// Centre of gravity, m, in the stance's frame (z its height).
     pub fn cg_m(&self) -> DVec3 {
-        self.cg_m
+        self.ground.cg_m
     }
 
-    /// Indices and margins under `gravity_m_s2`, in the stance's frame.
+    /// Unit vector along the vehicle's longitudinal axis, in the stance's frame.
+    pub fn longitudinal(&self) -> DVec2 {
+        self.longitudinal
+    }
+
+    pub(crate) fn ground(&self) -> &GroundEdges {
+        &self.ground
+    }
+
+    pub(crate) fn pivot(&self) -> Option<&crate::pivot::PivotSupport> {
+        self.pivot.as_ref()
+    }
+
+    /// Indices and margins under `gravity_m_s2`, in the stance's frame, for the
+    /// support in force: with a pivoting axle, the free-axle support until the
+    /// projection crosses an axis through the pivot, then (with stops) the
+    /// configuration at the stop.
     pub fn evaluate(&self, gravity_m_s2: DVec3) -> Result<Stability, StabilityError> {
         let g = gravity_m_s2;
-        if !(g.is_finite() && g.z < 0.0) {
-            return Err(StabilityError::GravityNotIntoGround { normal_m_s2: g.z });
+        check_gravity(g)?;
+        let p = project(self.ground.cg_m, g);
+        let (mut roll, mut pitch) = (Best::new(), Best::new());
+        self.ground.scan(p, g, &mut roll, &mut pitch);
+        let Some(pivot) = &self.pivot else {
+            return finish(&roll, &pitch, p, SupportPhase::Rigid);
+        };
+        pivot.scan(p, g, &mut roll);
+        if roll.d < 0.0 {
+            if let Some(side) = roll.axis {
+                if let Some(r) = pivot.at_stop(side, g) {
+                    return r;
+                }
+            }
         }
-        let h = self.cg_m.z;
-        let p0 = self.cg_m.truncate();
-        let p = p0 + g.truncate() * (h / -g.z);
-        let mut roll = Best::new();
-        let mut pitch = Best::new();
-        for e in &self.edges[..self.polygon.vertices().len()] {
-            let target = if e.side.is_lateral() {
-                &mut roll
-            } else {
-                &mut pitch
-            };
-            target.offer(e.edge.distance_m(p), e.d0_m, e.side, &e.edge, h, g);
-        }
-        // Both classes are present: checked in `new`.
-        Ok(Stability {
-            si_roll: roll.si(),
-            si_pitch: pitch.si(),
-            roll_edge: roll.side.unwrap_or(EdgeSide::Left),
-            pitch_edge: pitch.side.unwrap_or(EdgeSide::Front),
-            roll_margin: (roll.margin_dot, roll.margin_cross),
-            pitch_margin: (pitch.margin_dot, pitch.margin_cross),
-            projected_cg_m: p,
-        })
+        finish(&roll, &pitch, p, SupportPhase::AxleFree)
     }
+}
+
+fn check_gravity(g: DVec3) -> Result<(), StabilityError> {
+    if g.is_finite() && g.z < 0.0 {
+        Ok(())
+    } else {
+        Err(StabilityError::GravityNotIntoGround { normal_m_s2: g.z })
+    }
+}
+
+/// P: the centre of gravity projected along `g` onto the plane.
+#[inline]
+pub(crate) fn project(cg_m: DVec3, g: DVec3) -> DVec2 {
+    cg_m.truncate() + g.truncate() * (cg_m.z / -g.z)
+}
+
+fn finish(
+    roll: &Best,
+    pitch: &Best,
+    p: DVec2,
+    phase: SupportPhase,
+) -> Result<Stability, StabilityError> {
+    let (Some(roll_edge), Some(pitch_edge)) = (roll.side, pitch.side) else {
+        return Err(StabilityError::NoEdgeOfClass(if roll.side.is_none() {
+            "lateral"
+        } else {
+            "front or rear"
+        }));
+    };
+    Ok(Stability {
+        si_roll: roll.si(),
+        si_pitch: pitch.si(),
+        roll_edge,
+        pitch_edge,
+        roll_margin: (roll.margin_dot, roll.margin_cross),
+        pitch_margin: (pitch.margin_dot, pitch.margin_cross),
+        projected_cg_m: p,
+        phase,
+    })
 }
 
 /// Tilt margin of one edge (force-angle, Papadopoulos and Rey 1996), rad: the
@@ -255,21 +392,19 @@ impl Support {
 /// Positive while the projection is inside. `d0_m` is the inward distance of the
 /// centre of gravity's foot from the edge and `h_m` its height.
 pub fn tilt_margin_rad(edge: &Edge, d0_m: f64, h_m: f64, gravity_m_s2: DVec3) -> f64 {
-    let (dot, crs) = margin_vectors(edge, d0_m, h_m, gravity_m_s2);
+    let gw = gravity_m_s2.truncate().dot(edge.inward);
+    let (dot, crs) = margin_vectors(d0_m, h_m, gw, gravity_m_s2.z);
     atan2(crs, dot)
 }
 
-/// In the plane across the edge, with coordinates (w inward, z up): gravity is
-/// (g_w, g_z) and the vector from the centre of gravity to the edge is
-/// (-d0, -h). The margin is the signed angle from the first to the second;
-/// returns (dot, cross) of the two.
+/// In the plane across a tipping axis, with coordinates (w inward, z up): the
+/// centre of gravity is at (rw, rz) from the axis and gravity is (gw, gz). The
+/// margin is the signed angle from gravity to the vector from the centre of
+/// gravity to the axis, (-rw, -rz); returns its (dot, cross).
 #[inline]
-fn margin_vectors(edge: &Edge, d0_m: f64, h_m: f64, g: DVec3) -> (f64, f64) {
-    let gw = g.truncate().dot(edge.inward);
-    let gz = g.z;
-    let (ew, ez) = (-d0_m, -h_m);
-    // Angle measured positive when gravity turns outward toward the edge, so
-    // that the margin is positive inside.
+pub(crate) fn margin_vectors(rw: f64, rz: f64, gw: f64, gz: f64) -> (f64, f64) {
+    let (ew, ez) = (-rw, -rz);
+    // Positive when gravity must turn outward to reach the axis: stable.
     let dot = gw * ew + gz * ez;
     let crs = gz * ew - gw * ez;
     (dot, crs)
@@ -301,21 +436,24 @@ fn pseudo_angle(x: f64, y: f64) -> f64 {
 /// Running minimum of SI and margin over one class of edges. SI_i is kept as
 /// the ratio d_i(P) / d_i(P0) in two parts and compared by cross-multiplying
 /// (the denominators are positive), so that only the minimum is divided.
-struct Best {
-    d: f64,
+pub(crate) struct Best {
+    pub(crate) d: f64,
     d0: f64,
     side: Option<EdgeSide>,
+    /// Which axis through the pivot gave the minimum (0 left, 1 right), if one did.
+    pub(crate) axis: Option<usize>,
     margin_key: f64,
     margin_dot: f64,
     margin_cross: f64,
 }
 
 impl Best {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Self {
             d: 0.0,
             d0: 1.0,
             side: None,
+            axis: None,
             margin_key: f64::INFINITY,
             margin_dot: 0.0,
             margin_cross: 0.0,
@@ -323,13 +461,21 @@ impl Best {
     }
 
     #[inline]
-    fn offer(&mut self, d: f64, d0: f64, side: EdgeSide, edge: &Edge, h: f64, g: DVec3) {
+    pub(crate) fn offer(
+        &mut self,
+        d: f64,
+        d0: f64,
+        side: EdgeSide,
+        axis: Option<usize>,
+        margin: (f64, f64),
+    ) {
         if self.side.is_none() || d * self.d0 < self.d * d0 {
             self.d = d;
             self.d0 = d0;
             self.side = Some(side);
+            self.axis = axis;
         }
-        let (dot, crs) = margin_vectors(edge, d0, h, g);
+        let (dot, crs) = margin;
         let key = pseudo_angle(dot, crs);
         if key < self.margin_key {
             self.margin_key = key;
@@ -338,7 +484,7 @@ impl Best {
         }
     }
 
-    fn si(&self) -> f64 {
+    pub(crate) fn si(&self) -> f64 {
         100.0 * self.d / self.d0
     }
 }
@@ -365,6 +511,7 @@ mod tests {
             ],
             cg_m: DVec3::new(1.0, 0.0, h),
             longitudinal: DVec2::X,
+            pivot: None,
         }
     }
 

@@ -62,4 +62,18 @@ pub struct Stance {
     /// axis of a conventional tractor, the chord from rear to front axle centre
     /// of an articulated one. Edges within 45 degrees of it are lateral.
     pub longitudinal: DVec2,
+    /// A front axle on a longitudinal pivot, if the vehicle has one.
+    pub pivot: Option<Pivot>,
+}
+
+/// A front axle carried on a longitudinal pivot (SPEC section 9), placed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pivot {
+    /// The pivot point on the axle's centre line: plane coordinates, `z` its
+    /// height above the plane, m. The pivot axis is parallel to the
+    /// stance's longitudinal axis.
+    pub point_m: DVec3,
+    /// The stop: the largest roll of the axle relative to the body either
+    /// way, rad; `None` for an axle free to any angle.
+    pub stop_rad: Option<f64>,
 }

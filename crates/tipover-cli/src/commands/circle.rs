@@ -8,7 +8,7 @@ use anyhow::{bail, Context, Result};
 use serde::Serialize;
 use tipover::circle::{CircleSetup, Motion};
 use tipover::paper_index::PaperSetup;
-use tipover::stability::Stability;
+use tipover::stability::{EdgeSide, Stability, SupportPhase};
 use tipover::vehicle::{Steering, Vehicle};
 
 use crate::output::{self, num, round};
@@ -24,7 +24,8 @@ use crate::vehicle_io;
 /// (percent: 100 on level ground, 0 at tipping), roll_margin_deg and
 /// pitch_margin_deg (the tilt margins: how far the effective gravity must turn
 /// about the weakest edge to tip, degrees), roll_edge and pitch_edge (which
-/// edge), and the steering used: steer_left_deg and steer_right_deg (front
+/// edge), support (the support in force: rigid, or with a pivoting front
+/// axle axle-free or axle-at-stop-left/right), and the steering used: steer_left_deg and steer_right_deg (front
 /// wheels, conventional) and articulation_deg (articulated), positive left.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -91,6 +92,8 @@ struct Row {
     pitch_margin_deg: f64,
     roll_edge: &'static str,
     pitch_edge: &'static str,
+    /// The support the values refer to: rigid, axle-free, axle-at-stop-left/right.
+    support: &'static str,
     steer_left_deg: f64,
     steer_right_deg: f64,
     articulation_deg: f64,
@@ -120,6 +123,16 @@ fn steering_deg(s: Steering) -> (f64, f64, f64) {
     match s {
         Steering::Wheels(w) => (w.left_rad.to_degrees(), w.right_rad.to_degrees(), 0.0),
         Steering::Articulation { angle_rad } => (0.0, 0.0, angle_rad.to_degrees()),
+    }
+}
+
+/// Name of a support phase for tables.
+pub fn phase_name(p: SupportPhase) -> &'static str {
+    match p {
+        SupportPhase::Rigid => "rigid",
+        SupportPhase::AxleFree => "axle-free",
+        SupportPhase::AxleAtStop(EdgeSide::Left) => "axle-at-stop-left",
+        SupportPhase::AxleAtStop(_) => "axle-at-stop-right",
     }
 }
 
@@ -180,6 +193,7 @@ fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
                     pitch_margin_deg: s.pitch_margin_rad().to_degrees(),
                     roll_edge: s.roll_edge.name(),
                     pitch_edge: s.pitch_edge.name(),
+                    support: phase_name(s.phase),
                     steer_left_deg,
                     steer_right_deg,
                     articulation_deg,
@@ -204,12 +218,12 @@ pub fn run(args: &Args) -> Result<()> {
         TableFormat::Csv => {
             writeln!(
                 out,
-                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,steer_left_deg,steer_right_deg,articulation_deg"
+                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,steer_left_deg,steer_right_deg,articulation_deg"
             )?;
             for r in &rows {
                 writeln!(
                     out,
-                    "{},{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{},{}",
                     r.slope_deg,
                     r.phi_deg,
                     num(r.si_roll, 4),
@@ -218,6 +232,7 @@ pub fn run(args: &Args) -> Result<()> {
                     num(r.pitch_margin_deg, 4),
                     r.roll_edge,
                     r.pitch_edge,
+                    r.support,
                     num(r.steer_left_deg, 4),
                     num(r.steer_right_deg, 4),
                     num(r.articulation_deg, 4),

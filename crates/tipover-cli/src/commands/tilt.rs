@@ -39,6 +39,9 @@ struct Point {
     heading_deg: f64,
     overturn_deg: f64,
     edge: &'static str,
+    /// With a pivoting front axle that has stops: the slope at which the
+    /// free-axle support gave way and the body rolled onto the stop.
+    axle_free_deg: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -67,6 +70,7 @@ fn point(heading_deg: f64, o: Overturn) -> Point {
         heading_deg,
         overturn_deg: o.angle_rad.to_degrees(),
         edge: o.edge.name(),
+        axle_free_deg: o.axle_free_rad.map(f64::to_degrees),
     }
 }
 
@@ -101,14 +105,15 @@ pub fn run(args: &Args) -> Result<()> {
     let mut out = output::open(args.output.as_deref())?;
     match args.format {
         Format::Csv => {
-            writeln!(out, "heading_deg,overturn_deg,edge")?;
+            writeln!(out, "heading_deg,overturn_deg,edge,axle_free_deg")?;
             for p in &map {
                 writeln!(
                     out,
-                    "{},{},{}",
+                    "{},{},{},{}",
                     p.heading_deg,
                     num(p.overturn_deg, 4),
-                    p.edge
+                    p.edge,
+                    p.axle_free_deg.map_or(String::new(), |a| num(a, 4)),
                 )?;
             }
         }
@@ -120,6 +125,7 @@ pub fn run(args: &Args) -> Result<()> {
                     .into_iter()
                     .map(|p| Point {
                         overturn_deg: round(p.overturn_deg, 6),
+                        axle_free_deg: p.axle_free_deg.map(|a| round(a, 6)),
                         ..p
                     })
                     .collect(),
@@ -139,12 +145,28 @@ pub fn run(args: &Args) -> Result<()> {
                 out,
                 "heading from uphill, anticlockwise: 0 nose uphill, 90 left side downhill\n"
             )?;
-            writeln!(out, "{:>11} {:>12}  edge", "heading_deg", "overturn_deg")?;
-            for p in &map {
+            let two_phase = map.iter().any(|p| p.axle_free_deg.is_some());
+            if two_phase {
                 writeln!(
                     out,
-                    "{:>11} {:>12.2}  {}",
-                    p.heading_deg, p.overturn_deg, p.edge
+                    "two-phase overturn: axle_free_deg is where the free-axle support gives way and the\n\
+                     body rolls onto the axle's stop; overturn_deg is where it finally goes over\n"
+                )?;
+            }
+            writeln!(
+                out,
+                "{:>11} {:>12}  {:<5} {:>13}",
+                "heading_deg",
+                "overturn_deg",
+                "edge",
+                if two_phase { "axle_free_deg" } else { "" }
+            )?;
+            for p in &map {
+                let free = p.axle_free_deg.map_or(String::new(), |a| format!("{a:.2}"));
+                writeln!(
+                    out,
+                    "{:>11} {:>12.2}  {:<5} {:>13}",
+                    p.heading_deg, p.overturn_deg, p.edge, free
                 )?;
             }
             writeln!(out)?;

@@ -37,7 +37,7 @@
 //!     wheelbase_m: 2.0,
 //!     max_steer_rad: 0.7,
 //!     cg: CgSpec { forward_m: 0.8, left_m: 0.0, height_m: 0.7 },
-//!     front_axle: FrontAxleSpec { track_m: 1.0, tyre_width_m: 0.2, kingpin_offset_m: 0.0 },
+//!     front_axle: FrontAxleSpec { track_m: 1.0, tyre_width_m: 0.2, kingpin_offset_m: 0.0, pivot: None },
 //!     rear_axle: AxleSpec { track_m: 1.0, tyre_width_m: 0.2 },
 //! })
 //! .unwrap();

@@ -185,6 +185,7 @@ impl Articulated {
             ],
             cg_m: DVec3::new(cg.x, cg.y, h),
             longitudinal: (front.origin - rear.origin).normalize(),
+            pivot: None,
         }
     }
 }

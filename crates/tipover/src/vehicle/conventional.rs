@@ -10,7 +10,7 @@ use super::{
     VehicleError,
 };
 use crate::math::{atan, perp, tan, unit};
-use crate::stance::{Frame2, Pose, Stance};
+use crate::stance::{Frame2, Pivot, Pose, Stance};
 use crate::support_polygon::Segment;
 
 /// An axle's wheels.
@@ -32,6 +32,19 @@ pub struct FrontAxleSpec {
     /// Distance from the kingpin (steering axis at the ground) outward to the
     /// contact centre, m; 0 puts the kingpin at the contact centre.
     pub kingpin_offset_m: f64,
+    /// A longitudinal pivot carrying the axle; `None` for an axle fixed to
+    /// the chassis.
+    pub pivot: Option<PivotSpec>,
+}
+
+/// A longitudinal pivot at the front axle centre (SPEC section 9).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PivotSpec {
+    /// Height of the pivot axis above the ground at the axle centre, m.
+    pub height_m: f64,
+    /// The stop: the largest roll of the axle relative to the chassis either
+    /// way, rad, in (0, pi/2); `None` for an axle free to any angle.
+    pub stop_rad: Option<f64>,
 }
 
 /// Parameters of a conventional tractor, as given.
@@ -113,6 +126,12 @@ impl Conventional {
                 value: offset,
                 problem: Problem::KingpinBeyondCentre,
             });
+        }
+        if let Some(p) = spec.front_axle.pivot {
+            positive("front_axle.pivot.height_m", p.height_m)?;
+            if let Some(stop) = p.stop_rad {
+                limit_angle("front_axle.pivot.stop_rad", stop)?;
+            }
         }
         let v = Self { spec };
         let d = spec.max_steer_rad;
@@ -239,6 +258,13 @@ impl Conventional {
             ],
             cg_m: DVec3::new(cg.x, cg.y, s.cg.height_m),
             longitudinal: f.x,
+            pivot: s.front_axle.pivot.map(|p| {
+                let at = f.point(s.wheelbase_m, 0.0);
+                Pivot {
+                    point_m: DVec3::new(at.x, at.y, p.height_m),
+                    stop_rad: p.stop_rad,
+                }
+            }),
         }
     }
 }
@@ -267,6 +293,7 @@ mod tests {
                 track_m: 0.6,
                 tyre_width_m: 0.26,
                 kingpin_offset_m: 0.0,
+                pivot: None,
             },
             rear_axle: AxleSpec {
                 track_m: 0.8,

@@ -12,7 +12,9 @@ mod conventional;
 pub use added_mass::{AddedMass, AddedMassError, Body};
 
 pub use articulated::{Articulated, ArticulatedSpec, HalfSpec};
-pub use conventional::{AxleSpec, Conventional, ConventionalSpec, FrontAxleSpec, WheelSteer};
+pub use conventional::{
+    AxleSpec, Conventional, ConventionalSpec, FrontAxleSpec, PivotSpec, WheelSteer,
+};
 
 use crate::stance::{Pose, Stance};
 
@@ -328,10 +330,7 @@ pub(crate) fn cg_inside(
     value: f64,
     position: &'static str,
 ) -> Result<(), VehicleError> {
-    let outside = match crate::support_polygon::SupportPolygon::from_contacts(&stance.contacts) {
-        Ok(p) => p.depth_m(stance.cg_m.truncate()) <= 0.0,
-        Err(_) => true,
-    };
+    let outside = crate::stability::Support::new(stance).is_err();
     if outside {
         Err(VehicleError {
             field: cg_field,

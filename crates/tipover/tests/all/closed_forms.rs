@@ -61,6 +61,8 @@ fn check_side_slope(v: &Vehicle, a: f64, h: f64, slope: f64) -> Result<(), TestC
     prop_assert_eq!(o.edge, EdgeSide::Left);
     let m = map_minima(&stance).unwrap();
     prop_assert!((m.lateral.angle_rad - (a / h).atan()).abs() < CLOSED_FORM_TOL);
+    let level = evaluate(&stance, GroundPlane::level().gravity_m_s2()).unwrap();
+    prop_assert!((level.roll_margin_rad() - m.lateral.angle_rad).abs() < CLOSED_FORM_TOL);
     Ok(())
 }
 

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use proptest::prelude::*;
 use tipover::file::parse_vehicle;
 use tipover::vehicle::{
-    ArticulatedSpec, AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, HalfSpec, Vehicle,
+    ArticulatedSpec, AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, HalfSpec, PivotSpec,
+    Vehicle,
 };
 
 /// Root of the workspace.
@@ -56,6 +57,7 @@ pub fn conventional_spec(symmetric: bool) -> impl Strategy<Value = ConventionalS
                         track_m: tf,
                         tyre_width_m: pf_frac * tf,
                         kingpin_offset_m: ko * tf,
+                        pivot: None,
                     },
                     rear_axle: AxleSpec {
                         track_m: tr,
@@ -120,6 +122,10 @@ pub fn scaled(v: &Vehicle, k: f64) -> Vehicle {
                     track_m: s.front_axle.track_m * k,
                     tyre_width_m: s.front_axle.tyre_width_m * k,
                     kingpin_offset_m: s.front_axle.kingpin_offset_m * k,
+                    pivot: s.front_axle.pivot.map(|p| PivotSpec {
+                        height_m: p.height_m * k,
+                        ..p
+                    }),
                 },
                 rear_axle: AxleSpec {
                     track_m: s.rear_axle.track_m * k,

@@ -4,5 +4,6 @@ mod beyond;
 mod closed_forms;
 mod common;
 mod golden;
+mod pivot;
 mod properties;
 mod vehicle_files;

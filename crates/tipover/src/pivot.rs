@@ -1,0 +1,264 @@
+//! The pivoting front axle of a conventional tractor (SPEC section 9).
+//!
+//! While the axle is free on its longitudinal pivot, the body stands on the
+//! two rear contacts and the pivot: it tips sideways about the 3-D line from a
+//! rear contact to the pivot point, which is above the ground. Projected
+//! along the effective gravity, that line meets the ground on the line from
+//! the rear contact to the pivot's projection along gravity (not its foot), so
+//! the support in force is bounded by the rear axle line, the two
+//! rear-contact-to-pivot lines and, for nose-down headings, the front axle
+//! line. The four-wheel polygon's lateral edges bound it too (body and axle
+//! tipping together, the uphill front wheel lifting), which matters only for
+//! a pivot high enough for its axes to lean inward past the centre of
+//! gravity's section; so a free axle is never more stable than a locked one. When the body has rolled far enough for the axle to reach its stop,
+//! body and axle are one rigid piece standing on the downhill rear wheel and
+//! both front wheels: the second phase of a two-phase overturn.
+
+use glam::{DVec2, DVec3};
+
+use crate::math::perp;
+use crate::stability::{
+    margin_vectors, Best, EdgeSide, GroundEdges, Stability, StabilityError, SupportPhase,
+};
+use crate::stance::{Pivot, Stance};
+use crate::support_polygon::{Segment, SupportPolygon};
+
+/// A tipping axis through the pivot, from a rear contact.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct InclinedAxis {
+    /// Outer end of the rear tyre contact, on the ground.
+    pub(crate) a: DVec3,
+    /// The pivot point, above the ground.
+    pub(crate) b: DVec3,
+    pub(crate) side: EdgeSide,
+    /// Distance of the centre of gravity's foot from the line a-b seen from
+    /// above (the axis projected along the plane's normal), m.
+    pub(crate) d0_m: f64,
+    /// Orientation of perp(b - a) that points inside: +1 or -1.
+    sign: f64,
+    /// Inward and upward unit vectors across the axis.
+    w: DVec3,
+    z: DVec3,
+    /// The centre of gravity in those coordinates.
+    rw: f64,
+    rz: f64,
+}
+
+impl InclinedAxis {
+    /// The axis from rear contact `a` to pivot `b` on `side`: whatever its
+    /// angle to the longitudinal axis, it is a roll axis.
+    fn new(a: DVec3, b: DVec3, cg: DVec3, side: EdgeSide) -> Result<Self, StabilityError> {
+        let p0 = cg.truncate();
+        let dir = (b - a).truncate().normalize();
+        let mut n = perp(dir);
+        let mut sign = 1.0;
+        if (p0 - a.truncate()).dot(n) < 0.0 {
+            n = -n;
+            sign = -1.0;
+        }
+        let d0_m = (p0 - a.truncate()).dot(n);
+        if !(d0_m > 0.0) {
+            return Err(StabilityError::CgOutsideSupport { outside_m: -d0_m });
+        }
+        let u = (b - a).normalize();
+        let z = (DVec3::Z - u * u.z).normalize();
+        let mut w = u.cross(z);
+        let r = cg - a;
+        if r.dot(w) < 0.0 {
+            w = -w;
+        }
+        Ok(Self {
+            a,
+            b,
+            side,
+            d0_m,
+            sign,
+            w,
+            z,
+            rw: r.dot(w),
+            rz: r.dot(z),
+        })
+    }
+
+    /// Distance from `p` to the axis projected along `g` onto the ground,
+    /// positive inside, m.
+    #[inline]
+    fn distance_m(&self, p: DVec2, g: DVec3) -> f64 {
+        let bg = self.b.truncate() + g.truncate() * (self.b.z / -g.z);
+        let dir = bg - self.a.truncate();
+        (p - self.a.truncate()).dot(perp(dir)) * (self.sign / dir.length())
+    }
+
+    /// tan of the slope at which the centre of gravity, at `cg`, reaches the
+    /// vertical plane through the axis, for a plane falling along `downhill`
+    /// (unit, in the stance's frame); `None` if it never does below 90 degrees.
+    pub(crate) fn overturn_tan(&self, cg: DVec3, downhill: DVec2) -> Option<f64> {
+        let u = self.b - self.a;
+        let ur = u.cross(cg - self.a);
+        // Tipping when the axis, the centre of gravity and gravity are
+        // coplanar: sin(a) det[u, r, D] = cos(a) det[u, r, N].
+        let num = ur.z;
+        let den = ur.dot(DVec3::new(downhill.x, downhill.y, 0.0));
+        let t = num / den;
+        (den != 0.0 && t > 0.0 && t.is_finite()).then_some(t)
+    }
+}
+
+/// The rigid configuration with the axle against its stop on one side.
+///
+/// The vehicle then rests on three contacts, so its body is rolled relative
+/// to the ground. Its support is expressed in a ground frame of that
+/// configuration: origin at the downhill rear contact, x along the body's
+/// longitudinal axis projected on the ground, z the ground's normal. The
+/// ground, and so gravity relative to it, is the same plane as before: a
+/// gravity given in the stance's ground frame (x along `longitudinal`) is
+/// the same vector in this frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct AtStop {
+    side: EdgeSide,
+    /// The downhill rear contact, which stays where it was on the ground.
+    origin: DVec2,
+    /// The stance's longitudinal axis, along which this frame's x lies.
+    longitudinal: DVec2,
+    /// The support there, in that frame; `None` when the centre of gravity
+    /// is already outside it, so that reaching the stop means tipping over.
+    pub(crate) ground: Option<GroundEdges>,
+}
+
+impl AtStop {
+    /// Gravity in this configuration's frame, from the stance's ground frame.
+    #[inline]
+    pub(crate) fn gravity(&self, g: DVec3) -> DVec3 {
+        let xy = g.truncate();
+        DVec3::new(
+            xy.dot(self.longitudinal),
+            xy.dot(perp(self.longitudinal)),
+            g.z,
+        )
+    }
+}
+
+/// The free-axle tipping axes and the configurations at the stops.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PivotSupport {
+    pub(crate) axes: [InclinedAxis; 2],
+    pub(crate) stops: Option<[AtStop; 2]>,
+}
+
+/// End of a contact segment farthest along `dir` (from `from`).
+fn outer(s: &Segment, dir: DVec2) -> DVec2 {
+    if s.a.dot(dir) >= s.b.dot(dir) {
+        s.a
+    } else {
+        s.b
+    }
+}
+
+fn lift(p: DVec2) -> DVec3 {
+    DVec3::new(p.x, p.y, 0.0)
+}
+
+impl PivotSupport {
+    pub(crate) fn new(stance: &Stance, pivot: &Pivot) -> Result<Self, StabilityError> {
+        if !pivot.point_m.is_finite() || !(pivot.point_m.z > 0.0) {
+            return Err(StabilityError::NotFinite(
+                "pivot point (it must be above the ground)",
+            ));
+        }
+        let l = stance.longitudinal;
+        let left = perp(l);
+        let c = &stance.contacts;
+        let rear = [lift(outer(&c[0], left)), lift(outer(&c[1], -left))];
+        let front = [lift(outer(&c[2], left)), lift(outer(&c[3], -left))];
+        let axes = [
+            InclinedAxis::new(rear[0], pivot.point_m, stance.cg_m, EdgeSide::Left)?,
+            InclinedAxis::new(rear[1], pivot.point_m, stance.cg_m, EdgeSide::Right)?,
+        ];
+        let stops = match pivot.stop_rad {
+            None => None,
+            Some(stop) => {
+                let at = |i: usize| at_stop(stance, pivot.point_m, stop, i, rear[i], front);
+                Some([at(0), at(1)])
+            }
+        };
+        Ok(Self { axes, stops })
+    }
+
+    /// Offer both axes through the pivot to the lateral minimum.
+    #[inline]
+    pub(crate) fn scan(&self, p: DVec2, g: DVec3, roll: &mut Best) {
+        for (i, ax) in self.axes.iter().enumerate() {
+            let margin = margin_vectors(ax.rw, ax.rz, g.dot(ax.w), g.dot(ax.z));
+            roll.offer(ax.distance_m(p, g), ax.d0_m, ax.side, Some(i), margin);
+        }
+    }
+
+    /// The measures with the axle at its stop on the side of `axis`, if the
+    /// axle has a stop and the vehicle can rest against it.
+    pub(crate) fn at_stop(
+        &self,
+        axis: usize,
+        g: DVec3,
+    ) -> Option<Result<Stability, StabilityError>> {
+        let stop = &self.stops.as_ref()?[axis];
+        let ground = stop.ground.as_ref()?;
+        let mut r = match ground.evaluate(stop.gravity(g), SupportPhase::AxleAtStop(stop.side)) {
+            Ok(r) => r,
+            Err(e) => return Some(Err(e)),
+        };
+        let p = r.projected_cg_m;
+        let l = stop.longitudinal;
+        r.projected_cg_m = stop.origin + l * p.x + perp(l) * p.y;
+        Some(Ok(r))
+    }
+}
+
+/// The configuration with the axle rolled to its stop, the body having
+/// rolled about the axis from rear contact `i` (0 left, 1 right) to the pivot.
+fn at_stop(
+    stance: &Stance,
+    b: DVec3,
+    stop_rad: f64,
+    i: usize,
+    a: DVec3,
+    front: [DVec3; 2],
+) -> AtStop {
+    let l3 = DVec3::new(stance.longitudinal.x, stance.longitudinal.y, 0.0);
+    // The body rolls down toward side i; relative to it the axle rolls the
+    // other way, lifting that side's front wheel toward the body.
+    let theta = if i == 0 { stop_rad } else { -stop_rad };
+    let (s, c) = libm::sincos(theta);
+    let rot = |v: DVec3| v * c + l3.cross(v) * s + l3 * (l3.dot(v) * (1.0 - c));
+    let near = b + rot(front[i] - b);
+    let far = b + rot(front[1 - i] - b);
+    let mut z = (near - a).cross(far - a).normalize();
+    if z.z < 0.0 {
+        z = -z;
+    }
+    let x = (l3 - z * l3.dot(z)).normalize();
+    let y = z.cross(x);
+    let side = if i == 0 {
+        EdgeSide::Left
+    } else {
+        EdgeSide::Right
+    };
+    let to = |q: DVec3| {
+        let d = q - a;
+        DVec3::new(d.dot(x), d.dot(y), d.dot(z))
+    };
+    let pt = |q: DVec3| {
+        let p = to(q).truncate();
+        Segment { a: p, b: p }
+    };
+    let cg = to(stance.cg_m);
+    let ground = SupportPolygon::from_contacts(&[pt(a), pt(a), pt(near), pt(far)])
+        .ok()
+        .filter(|_| cg.z > 0.0)
+        .and_then(|poly| GroundEdges::new(&poly, cg, DVec2::X, |_| true).ok());
+    AtStop {
+        side,
+        origin: a.truncate(),
+        longitudinal: stance.longitudinal,
+        ground,
+    }
+}
