@@ -122,7 +122,7 @@ fn sample(c: &Columns, line: &str, number: usize) -> Result<Sample> {
     let optional = |i: Option<usize>, name: &str| -> Result<Option<f64>> {
         match i.and_then(|i| fields.get(i)) {
             None => Ok(None),
-            Some(t) if t.is_empty() => Ok(None),
+            Some(&"") => Ok(None),
             Some(_) => get(i.unwrap_or(0), name).map(Some),
         }
     };
