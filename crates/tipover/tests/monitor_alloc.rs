@@ -12,8 +12,16 @@ use tipover::DVec3;
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
+/// One test only: the counter is global, and a second test running on
+/// another thread would allocate inside this one's region.
 #[test]
 fn update_allocates_nothing_on_good_and_faulty_samples() {
+    // The counter counts.
+    let region = Region::new(GLOBAL);
+    let v = std::hint::black_box(vec![1u8; 64]);
+    assert!(region.change().allocations >= 1);
+    drop(v);
+
     let vehicle = parse_vehicle(include_str!(
         "../../../vehicles/mazzetto2013-articulated.toml"
     ))
@@ -79,12 +87,4 @@ fn update_allocates_nothing_on_good_and_faulty_samples() {
     assert!(level_sum > 0 && t_end > 0.0);
     assert_eq!(stats.allocations, 0, "{stats:?}");
     assert_eq!(stats.reallocations, 0, "{stats:?}");
-}
-
-#[test]
-fn the_counter_counts() {
-    let region = Region::new(GLOBAL);
-    let v = std::hint::black_box(vec![1u8; 64]);
-    assert!(region.change().allocations >= 1);
-    drop(v);
 }
