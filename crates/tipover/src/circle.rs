@@ -10,6 +10,8 @@ use crate::ground::{GroundError, GroundPlane};
 use crate::math::{cos, sin};
 use glam::DVec3;
 
+use crate::energy::EnergyMargin;
+use crate::loads::{wheel_loads, LoadError, WheelLoads};
 use crate::stability::{Stability, StabilityError, Support};
 use crate::stance::{Frame2, Pose, Stance};
 use crate::vehicle::{KinematicsError, Steered, Steering, Vehicle};
@@ -25,6 +27,8 @@ pub struct CircleSetup {
     /// the stance is rigid, so only gravity's direction in that frame changes
     /// round the circle.
     support: Support,
+    /// The stance in that frame.
+    body: Stance,
 }
 
 /// How the reference point (the rear axle centre) moves along the circle.
@@ -95,6 +99,7 @@ impl CircleSetup {
             steering,
             steered,
             support: Support::new(&body)?,
+            body,
         })
     }
 
@@ -174,6 +179,21 @@ impl CircleSetup {
         phi_rad: f64,
         motion: Motion,
     ) -> Result<Stability, CircleError> {
+        let (g_body, frame) = self.effective_gravity(slope_rad, phi_rad, motion)?;
+        let mut result = self.support.evaluate(g_body)?;
+        let p = result.projected_cg_m;
+        result.projected_cg_m = frame.point(p.x, p.y);
+        Ok(result)
+    }
+
+    /// The effective gravity in the rear body's frame at a point of the
+    /// circle, m/s^2, and that frame in plane coordinates.
+    fn effective_gravity(
+        &self,
+        slope_rad: f64,
+        phi_rad: f64,
+        motion: Motion,
+    ) -> Result<(DVec3, Frame2), CircleError> {
         let plane = GroundPlane::circle_scenario(slope_rad)?;
         if !phi_rad.is_finite() {
             return Err(KinematicsError::PoseNotFinite.into());
@@ -184,14 +204,48 @@ impl CircleSetup {
         let g = plane.gravity_m_s2();
         let (s, c) = libm::sincos(phi_rad);
         // Body axes in plane coordinates: x along the tangent, y toward the centre.
-        let (x, y) = (glam::DVec2::new(-s, c), glam::DVec2::new(-c, -s));
+        let frame = Frame2 {
+            origin: glam::DVec2::new(self.radius_m * c, self.radius_m * s),
+            x: glam::DVec2::new(-s, c),
+        };
+        let (x, y) = (frame.x, frame.y());
         let g_xy = g.truncate();
         let a = self.cg_acceleration_m_s2(motion);
-        let g_body = DVec3::new(g_xy.dot(x) - a.x, g_xy.dot(y) - a.y, g.z);
-        let mut result = self.support.evaluate(g_body)?;
-        let p = result.projected_cg_m;
-        result.projected_cg_m =
-            glam::DVec2::new(self.radius_m * c, self.radius_m * s) + x * p.x + y * p.y;
-        Ok(result)
+        Ok((DVec3::new(g_xy.dot(x) - a.x, g_xy.dot(y) - a.y, g.z), frame))
+    }
+
+    /// The vehicle in the rear body's frame (rear axle centre, x forward).
+    pub fn body_stance(&self) -> Stance {
+        self.body
+    }
+
+    /// Static wheel loads at a point of the circle (see [`crate::loads`]),
+    /// with tyre stiffnesses `stiffness_n_m` (rear left, rear right, front
+    /// left, front right).
+    pub fn wheel_loads(
+        &self,
+        slope_rad: f64,
+        phi_rad: f64,
+        motion: Motion,
+        stiffness_n_m: [f64; 4],
+    ) -> Result<Result<WheelLoads, LoadError>, CircleError> {
+        let (g, _) = self.effective_gravity(slope_rad, phi_rad, motion)?;
+        Ok(wheel_loads(
+            &self.body,
+            g,
+            self.vehicle.mass_kg(),
+            stiffness_n_m,
+        ))
+    }
+
+    /// Energy stability margin at a point of the circle (see [`crate::energy`]).
+    pub fn energy_margin(
+        &self,
+        slope_rad: f64,
+        phi_rad: f64,
+        motion: Motion,
+    ) -> Result<EnergyMargin, CircleError> {
+        let (g, _) = self.effective_gravity(slope_rad, phi_rad, motion)?;
+        Ok(self.support.energy_margin(g)?)
     }
 }

@@ -40,9 +40,11 @@
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
 pub mod circle;
+pub mod energy;
 #[cfg(feature = "file")]
 pub mod file;
 pub mod ground;
+pub mod loads;
 mod math;
 pub mod mazzetto2013;
 pub mod monitor;

@@ -83,7 +83,7 @@ impl InclinedAxis {
     /// Distance from `p` to the axis projected along `g` onto the ground,
     /// positive inside, m.
     #[inline]
-    fn distance_m(&self, p: DVec2, g: DVec3) -> f64 {
+    pub(crate) fn distance_m(&self, p: DVec2, g: DVec3) -> f64 {
         let bg = self.b.truncate() + g.truncate() * (self.b.z / -g.z);
         let dir = bg - self.a.truncate();
         (p - self.a.truncate()).dot(perp(dir)) * (self.sign / dir.length())

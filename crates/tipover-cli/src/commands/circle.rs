@@ -25,7 +25,13 @@ use crate::vehicle_io;
 /// pitch_margin_deg (the tilt margins: how far the effective gravity must turn
 /// about the weakest edge to tip, degrees), roll_edge and pitch_edge (which
 /// edge), support (the support in force: rigid, or with a pivoting front
-/// axle axle-free or axle-at-stop-left/right), and the steering used: steer_left_deg and steer_right_deg (front
+/// axle axle-free or axle-at-stop-left/right), energy_roll_m and
+/// energy_pitch_m (normalised energy stability margin: how far the centre
+/// of gravity must rise to tip, metres), ltr (lateral load transfer ratio,
+/// (right - left) / total, +-1 at lift-off), friction_demand (tangential over
+/// normal force: the tyres slide where it exceeds the friction coefficient),
+/// load_rl_n ... load_fr_n (static wheel loads, newtons, equal tyre
+/// stiffness; empty for a pivoting axle or when tipping), and the steering used: steer_left_deg and steer_right_deg (front
 /// wheels, conventional) and articulation_deg (articulated), positive left.
 #[derive(Debug, clap::Args)]
 pub struct Args {
@@ -94,6 +100,12 @@ struct Row {
     pitch_edge: &'static str,
     /// The support the values refer to: rigid, axle-free, axle-at-stop-left/right.
     support: &'static str,
+    energy_roll_m: Option<f64>,
+    energy_pitch_m: Option<f64>,
+    ltr: Option<f64>,
+    friction_demand: Option<f64>,
+    /// Rear left, rear right, front left, front right, N.
+    loads_n: Option<[f64; 4]>,
     steer_left_deg: f64,
     steer_right_deg: f64,
     articulation_deg: f64,
@@ -124,6 +136,15 @@ fn steering_deg(s: Steering) -> (f64, f64, f64) {
         Steering::Wheels(w) => (w.left_rad.to_degrees(), w.right_rad.to_degrees(), 0.0),
         Steering::Articulation { angle_rad } => (0.0, 0.0, angle_rad.to_degrees()),
     }
+}
+
+/// The vehicle files give no tyre stiffness: equal tyres (any equal value
+/// gives the same loads).
+const EQUAL_TYRES: [f64; 4] = [1.0; 4];
+
+/// A number or an empty CSV field.
+fn opt(x: Option<f64>, decimals: usize) -> String {
+    x.map_or(String::new(), |v| num(v, decimals))
 }
 
 /// Name of a support phase for tables.
@@ -184,20 +205,32 @@ fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
                         .map_err(|e| e.to_string()),
                 });
             match result {
-                Ok((si_roll, si_pitch, s)) => rows.push(Row {
-                    slope_deg,
-                    phi_deg,
-                    si_roll,
-                    si_pitch,
-                    roll_margin_deg: s.roll_margin_rad().to_degrees(),
-                    pitch_margin_deg: s.pitch_margin_rad().to_degrees(),
-                    roll_edge: s.roll_edge.name(),
-                    pitch_edge: s.pitch_edge.name(),
-                    support: phase_name(s.phase),
-                    steer_left_deg,
-                    steer_right_deg,
-                    articulation_deg,
-                }),
+                Ok((si_roll, si_pitch, s)) => {
+                    let energy = physical.energy_margin(slope, phi, motion).ok();
+                    let loads = physical
+                        .wheel_loads(slope, phi, motion, EQUAL_TYRES)
+                        .ok()
+                        .and_then(Result::ok);
+                    rows.push(Row {
+                        slope_deg,
+                        phi_deg,
+                        si_roll,
+                        si_pitch,
+                        roll_margin_deg: s.roll_margin_rad().to_degrees(),
+                        pitch_margin_deg: s.pitch_margin_rad().to_degrees(),
+                        roll_edge: s.roll_edge.name(),
+                        pitch_edge: s.pitch_edge.name(),
+                        support: phase_name(s.phase),
+                        energy_roll_m: energy.map(|e| e.roll_m),
+                        energy_pitch_m: energy.map(|e| e.pitch_m),
+                        ltr: loads.map(|l| l.ltr),
+                        friction_demand: loads.map(|l| l.friction_demand),
+                        loads_n: loads.map(|l| l.normal_n),
+                        steer_left_deg,
+                        steer_right_deg,
+                        articulation_deg,
+                    })
+                }
                 Err(error) => failed.push(Failure {
                     slope_deg,
                     phi_deg,
@@ -218,12 +251,12 @@ pub fn run(args: &Args) -> Result<()> {
         TableFormat::Csv => {
             writeln!(
                 out,
-                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,steer_left_deg,steer_right_deg,articulation_deg"
+                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,energy_roll_m,energy_pitch_m,ltr,friction_demand,load_rl_n,load_rr_n,load_fl_n,load_fr_n,steer_left_deg,steer_right_deg,articulation_deg"
             )?;
             for r in &rows {
                 writeln!(
                     out,
-                    "{},{},{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                     r.slope_deg,
                     r.phi_deg,
                     num(r.si_roll, 4),
@@ -233,6 +266,14 @@ pub fn run(args: &Args) -> Result<()> {
                     r.roll_edge,
                     r.pitch_edge,
                     r.support,
+                    opt(r.energy_roll_m, 5),
+                    opt(r.energy_pitch_m, 5),
+                    opt(r.ltr, 5),
+                    opt(r.friction_demand, 5),
+                    opt(r.loads_n.map(|l| l[0]), 1),
+                    opt(r.loads_n.map(|l| l[1]), 1),
+                    opt(r.loads_n.map(|l| l[2]), 1),
+                    opt(r.loads_n.map(|l| l[3]), 1),
                     num(r.steer_left_deg, 4),
                     num(r.steer_right_deg, 4),
                     num(r.articulation_deg, 4),

@@ -26,6 +26,11 @@ pub struct Args {
     /// Step between headings, degrees, in (0, 360].
     #[arg(long, default_value_t = 5.0)]
     heading_step: f64,
+    /// Tyre-ground friction coefficient (dimensionless). With it, each heading
+    /// also says which comes first on a rising slope: sliding (at
+    /// atan(friction), whatever the heading) or overturning.
+    #[arg(long)]
+    friction: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
@@ -42,6 +47,9 @@ struct Point {
     /// With a pivoting front axle that has stops: the slope at which the
     /// free-axle support gave way and the body rolled onto the stop.
     axle_free_deg: Option<f64>,
+    /// With a friction coefficient: `slide` or `overturn`, whichever a
+    /// rising slope brings first.
+    first: Option<&'static str>,
 }
 
 #[derive(Debug, Serialize)]
@@ -65,12 +73,19 @@ struct Document<'a> {
     minima: Minima,
 }
 
-fn point(heading_deg: f64, o: Overturn) -> Point {
+fn point(heading_deg: f64, o: Overturn, slide_deg: Option<f64>) -> Point {
     Point {
         heading_deg,
         overturn_deg: o.angle_rad.to_degrees(),
         edge: o.edge.name(),
         axle_free_deg: o.axle_free_rad.map(f64::to_degrees),
+        first: slide_deg.map(|s| {
+            if s < o.angle_rad.to_degrees() {
+                "slide"
+            } else {
+                "overturn"
+            }
+        }),
     }
 }
 
@@ -79,13 +94,19 @@ pub fn run(args: &Args) -> Result<()> {
     if !(step > 0.0 && step <= 360.0) {
         bail!("--heading-step {step}: the step must be above 0 and at most 360 degrees");
     }
+    if let Some(mu) = args.friction {
+        if !(mu.is_finite() && mu > 0.0) {
+            bail!("--friction {mu}: the friction coefficient must be a positive number");
+        }
+    }
+    let slide_deg = args.friction.map(|mu| mu.atan().to_degrees());
     let file = vehicle_io::load(&args.vehicle)?;
     let stance = file.vehicle.stance_straight();
     let n = (360.0 / step - 1e-9).ceil() as usize;
     let map = (0..n)
         .map(|i| {
             let h = i as f64 * step;
-            static_overturn(&stance, h.to_radians()).map(|o| point(h, o))
+            static_overturn(&stance, h.to_radians()).map(|o| point(h, o, slide_deg))
         })
         .collect::<Result<Vec<_>, _>>()
         .with_context(|| format!("stability map of {}", args.vehicle.display()))?;
@@ -105,15 +126,16 @@ pub fn run(args: &Args) -> Result<()> {
     let mut out = output::open(args.output.as_deref())?;
     match args.format {
         Format::Csv => {
-            writeln!(out, "heading_deg,overturn_deg,edge,axle_free_deg")?;
+            writeln!(out, "heading_deg,overturn_deg,edge,axle_free_deg,first")?;
             for p in &map {
                 writeln!(
                     out,
-                    "{},{},{},{}",
+                    "{},{},{},{},{}",
                     p.heading_deg,
                     num(p.overturn_deg, 4),
                     p.edge,
                     p.axle_free_deg.map_or(String::new(), |a| num(a, 4)),
+                    p.first.unwrap_or(""),
                 )?;
             }
         }
@@ -170,6 +192,15 @@ pub fn run(args: &Args) -> Result<()> {
                 )?;
             }
             writeln!(out)?;
+            if let Some(s) = slide_deg {
+                let slides = map.iter().filter(|p| p.first == Some("slide")).count();
+                writeln!(
+                    out,
+                    "sliding at {s:.2} deg (friction {}): first at {slides} of {} headings\n",
+                    args.friction.unwrap_or_default(),
+                    map.len()
+                )?;
+            }
             for (what, m) in [
                 ("lateral", &minima.lateral),
                 ("longitudinal", &minima.longitudinal),

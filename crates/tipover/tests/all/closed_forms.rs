@@ -51,10 +51,26 @@ fn check_side_slope(v: &Vehicle, a: f64, h: f64, slope: f64) -> Result<(), TestC
         "SI_roll {} vs {expected}",
         r.si_roll
     );
-    prop_assert_eq!(r.roll_edge, EdgeSide::Left);
+    if slope > 0.0 {
+        prop_assert_eq!(r.roll_edge, EdgeSide::Left); // at 0 both sides tie
+    }
     // The gravity leans by the slope angle in the plane across the edge.
     let margin = (a / h).atan() - slope;
     prop_assert!((r.roll_margin_rad() - margin).abs() < CLOSED_FORM_TOL);
+    // Energy: the centre of gravity, at rho = sqrt(a^2 + h^2) from the edge,
+    // must turn through the tilt margin to stand above it.
+    let rho = a.hypot(h);
+    let e = tipover::stability::Support::new(&stance)
+        .unwrap()
+        .energy_margin(plane.gravity_m_s2())
+        .unwrap();
+    // Past the edge (negative margin) the margin is reported negative.
+    let expected = margin.signum() * rho * (1.0 - margin.cos());
+    prop_assert!(
+        (e.roll_m - expected).abs() < CLOSED_FORM_TOL,
+        "{} vs {expected}",
+        e.roll_m
+    );
     // Heading 90 degrees from uphill puts the left side downhill: tan = a / h.
     let o = static_overturn(&stance, FRAC_PI_2).unwrap();
     prop_assert!((o.angle_rad - (a / h).atan()).abs() < CLOSED_FORM_TOL);
