@@ -270,3 +270,20 @@ fn integers_are_accepted_for_numbers() {
     let text = with(CONVENTIONAL, None, "wheelbase_m", "2");
     parse_vehicle(&text).unwrap();
 }
+
+#[test]
+fn every_shipped_vehicle_file_is_valid() {
+    let root = crate::common::workspace().join("vehicles");
+    let mut n = 0;
+    for dir in [root.clone(), root.join("examples")] {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                parse_vehicle(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= 4, "found {n} vehicle files");
+}
