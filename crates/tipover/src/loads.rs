@@ -190,7 +190,7 @@ fn two_wheels(c: &[DVec2; 4], p: DVec2, n: f64) -> Option<([f64; 4], [bool; 4])>
         let t = (p - c[i]).dot(d) / len2;
         // P must be on the far side of this line from the centre.
         let side = |q: DVec2| crate::math::cross(d, q - c[i]);
-        let beyond = -side(p) * side(centre).signum() / len2.sqrt();
+        let beyond = -side(p) * side(centre).signum() / crate::math::sqrt(len2);
         if !(0.0..=1.0).contains(&t) || beyond < 0.0 {
             continue;
         }
