@@ -39,6 +39,9 @@ impl Support {
         if !(g.is_finite() && g.length_squared() > 0.0) {
             return Err(StabilityError::NotFinite("effective gravity"));
         }
+        if let Some(settled) = self.settled(g)? {
+            return settled.energy_margin(g);
+        }
         let up = -g.normalize();
         let cg = self.cg_m();
         let stab = self.evaluate(g)?;

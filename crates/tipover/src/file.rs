@@ -15,7 +15,7 @@ use toml::Spanned;
 
 use crate::vehicle::{
     AddedMass, AddedMassError, ArticulatedSpec, AxleSpec, Body, CgSpec, ConventionalSpec,
-    FrontAxleSpec, HalfSpec, PivotSpec, Vehicle, VehicleError,
+    FrontAxleSpec, HalfSpec, PivotSpec, TankSpec, Vehicle, VehicleError,
 };
 
 /// A vehicle read from a file.
@@ -32,6 +32,17 @@ pub struct VehicleFile {
     pub bare: Vehicle,
     /// The `[[mass]]` entries, in file order.
     pub added_masses: Vec<NamedMass>,
+    /// The `[[tank]]` entries, in file order.
+    pub tanks: Vec<NamedTank>,
+}
+
+/// A tank with its name from the file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedTank {
+    /// The `name` field.
+    pub name: String,
+    /// The tank.
+    pub tank: TankSpec,
 }
 
 /// An added mass with its name from the file.
@@ -96,13 +107,13 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
             let f: ConventionalFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
             let bare = Vehicle::conventional(f.spec())
                 .map_err(|e| vehicle_error(text, &e, f.span_of(e.field)))?;
-            finish(text, f.name, f.source, bare, &f.mass)
+            finish(text, f.name, f.source, bare, &f.mass, &f.tank)
         }
         "articulated" => {
             let f: ArticulatedFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
             let bare = Vehicle::articulated(f.spec())
                 .map_err(|e| vehicle_error(text, &e, f.span_of(e.field)))?;
-            finish(text, f.name, f.source, bare, &f.mass)
+            finish(text, f.name, f.source, bare, &f.mass, &f.tank)
         }
         other => Err(located(
             text,
@@ -120,33 +131,11 @@ fn finish(
     source: Option<String>,
     bare: Vehicle,
     masses: &[MassFile],
+    tanks: &[TankFile],
 ) -> Result<VehicleFile, FileError> {
     let mut added = Vec::with_capacity(masses.len());
     for (i, m) in masses.iter().enumerate() {
-        let body = match m.body.as_ref().map(|b| b.get_ref().as_str()) {
-            None => match bare {
-                Vehicle::Conventional(_) => Body::Chassis,
-                Vehicle::Articulated(_) => {
-                    return Err(located(
-                        text,
-                        Some(m.mass_kg.span()),
-                        Some(&format!("mass[{i}].body")),
-                        format!("`mass[{i}].body` is missing: an articulated tractor's mass must say `body = \"front\"` or `body = \"rear\"`"),
-                    ))
-                }
-            },
-            Some("chassis") => Body::Chassis,
-            Some("front") => Body::Front,
-            Some("rear") => Body::Rear,
-            Some(other) => {
-                return Err(located(
-                    text,
-                    m.body.as_ref().map(|b| b.span()),
-                    Some(&format!("mass[{i}].body")),
-                    format!("`mass[{i}].body` = \"{other}\": it must be \"chassis\", \"front\" or \"rear\""),
-                ))
-            }
-        };
+        let body = body_of(text, &bare, "mass", i, m.body.as_ref(), m.mass_kg.span())?;
         added.push(NamedMass {
             name: m.name.clone(),
             mass: AddedMass {
@@ -161,7 +150,7 @@ fn finish(
         });
     }
     let list: Vec<AddedMass> = added.iter().map(|n| n.mass).collect();
-    let vehicle = bare.with_added_masses(&list).map_err(|e: AddedMassError| {
+    let with_masses = bare.with_added_masses(&list).map_err(|e: AddedMassError| {
         let m = &masses[e.index];
         let key = e.error.field.trim_start_matches("at.");
         let span = match key {
@@ -172,31 +161,142 @@ fn finish(
             "body" => m.body.as_ref().map(|b| b.span()).or(Some(m.mass_kg.span())),
             _ => None,
         };
-        let field = format!("mass[{}].{key}", e.index);
-        let value = span
-            .clone()
-            .and_then(|s| text.get(s))
-            .map(str::to_string)
-            .unwrap_or_default();
-        let shown = if value.is_empty() {
-            String::new()
-        } else {
-            format!(" = {value}")
-        };
-        located(
-            text,
-            span,
-            Some(&field),
-            format!("`{field}`{shown} (\"{}\"): {}", m.name, e.error.problem),
-        )
+        entry_error(text, "mass", e.index, key, span, &m.name, &e)
     })?;
+    let mut named_tanks = Vec::with_capacity(tanks.len());
+    for (i, t) in tanks.iter().enumerate() {
+        let body = body_of(text, &bare, "tank", i, t.body.as_ref(), t.length_m.span())?;
+        named_tanks.push(NamedTank {
+            name: t.name.clone(),
+            tank: TankSpec {
+                body,
+                at: CgSpec {
+                    forward_m: *t.forward_m.get_ref(),
+                    left_m: *t.left_m.get_ref(),
+                    height_m: *t.floor_m.get_ref(),
+                },
+                length_m: *t.length_m.get_ref(),
+                width_m: *t.width_m.get_ref(),
+                height_m: *t.height_m.get_ref(),
+                fill_fraction: *t.fill.get_ref(),
+                density_kg_m3: *t.density_kg_m3.get_ref(),
+            },
+        });
+    }
+    let specs: Vec<TankSpec> = named_tanks.iter().map(|n| n.tank).collect();
+    let vehicle = with_masses
+        .with_tanks(&specs)
+        .map_err(|e: AddedMassError| {
+            let index = e.index.min(tanks.len().saturating_sub(1));
+            let t = &tanks[index];
+            let key = match e.error.field {
+                "at.forward_m" => "forward_m",
+                "at.left_m" => "left_m",
+                "at.height_m" => "floor_m",
+                "fill_fraction" => "fill",
+                other => other,
+            };
+            let span = match key {
+                "forward_m" => Some(t.forward_m.span()),
+                "left_m" => Some(t.left_m.span()),
+                "floor_m" => Some(t.floor_m.span()),
+                "length_m" => Some(t.length_m.span()),
+                "width_m" => Some(t.width_m.span()),
+                "height_m" => Some(t.height_m.span()),
+                "fill" => Some(t.fill.span()),
+                "density_kg_m3" => Some(t.density_kg_m3.span()),
+                _ => t
+                    .body
+                    .as_ref()
+                    .map(|b| b.span())
+                    .or(Some(t.length_m.span())),
+            };
+            entry_error(text, "tank", index, key, span, &t.name, &e)
+        })?;
     Ok(VehicleFile {
         name,
         source,
         vehicle,
         bare,
         added_masses: added,
+        tanks: named_tanks,
     })
+}
+
+/// The body an entry of a `[[mass]]` or `[[tank]]` list is fixed to.
+fn body_of(
+    text: &str,
+    bare: &Vehicle,
+    list: &str,
+    i: usize,
+    body: Option<&Spanned<String>>,
+    near: Range<usize>,
+) -> Result<Body, FileError> {
+    let field = format!("{list}[{i}].body");
+    match body.map(|b| b.get_ref().as_str()) {
+        None => match bare {
+            Vehicle::Conventional(_) => Ok(Body::Chassis),
+            Vehicle::Articulated(_) => Err(located(
+                text,
+                Some(near),
+                Some(&field),
+                format!("`{field}` is missing: on an articulated tractor it must say `body = \"front\"` or `body = \"rear\"`"),
+            )),
+        },
+        Some("chassis") => Ok(Body::Chassis),
+        Some("front") => Ok(Body::Front),
+        Some("rear") => Ok(Body::Rear),
+        Some(other) => Err(located(
+            text,
+            body.map(|b| b.span()),
+            Some(&field),
+            format!("`{field}` = \"{other}\": it must be \"chassis\", \"front\" or \"rear\""),
+        )),
+    }
+}
+
+/// An error in entry `index` of a `[[mass]]` or `[[tank]]` list.
+fn entry_error(
+    text: &str,
+    list: &str,
+    index: usize,
+    key: &str,
+    span: Option<Range<usize>>,
+    name: &str,
+    e: &AddedMassError,
+) -> FileError {
+    let field = format!("{list}[{index}].{key}");
+    let value = span
+        .clone()
+        .and_then(|s| text.get(s))
+        .map(str::to_string)
+        .unwrap_or_default();
+    let shown = if value.is_empty() {
+        String::new()
+    } else {
+        format!(" = {value}")
+    };
+    located(
+        text,
+        span,
+        Some(&field),
+        format!("`{field}`{shown} (\"{name}\"): {}", e.error.problem),
+    )
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TankFile {
+    name: String,
+    body: Option<Spanned<String>>,
+    forward_m: Num,
+    left_m: Num,
+    floor_m: Num,
+    length_m: Num,
+    width_m: Num,
+    height_m: Num,
+    fill: Num,
+    density_kg_m3: Num,
 }
 
 type Num = Spanned<f64>;
@@ -282,6 +382,8 @@ struct ConventionalFile {
     rear_axle: RearAxleFile,
     #[serde(default)]
     mass: Vec<MassFile>,
+    #[serde(default)]
+    tank: Vec<TankFile>,
 }
 
 #[derive(Deserialize)]
@@ -381,6 +483,8 @@ struct ArticulatedFile {
     rear: HalfFile,
     #[serde(default)]
     mass: Vec<MassFile>,
+    #[serde(default)]
+    tank: Vec<TankFile>,
 }
 
 impl ArticulatedFile {

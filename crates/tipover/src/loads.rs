@@ -220,6 +220,7 @@ mod tests {
             cg_m: DVec3::new(cg_x, cg_y, 0.6),
             longitudinal: DVec2::X,
             pivot: None,
+            liquid: None,
         }
     }
 

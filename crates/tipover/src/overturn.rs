@@ -73,6 +73,9 @@ pub fn support_overturn(
     if !heading_from_uphill_rad.is_finite() {
         return Err(StabilityError::NotFinite("heading"));
     }
+    if support.has_liquid() {
+        return settled_overturn(support, heading_from_uphill_rad);
+    }
     let uphill = turn(support.longitudinal(), -heading_from_uphill_rad);
     let mut best = ground_overturn(support.ground(), uphill).map(|(t, e)| (t, e, None));
     if let Some(pivot) = support.pivot() {
@@ -109,6 +112,68 @@ pub fn support_overturn(
             axle_free_rad: Some(free.angle_rad),
             ..free
         },
+    })
+}
+
+/// Slope steps of the scan for a vehicle whose centre of gravity moves with
+/// the slope (liquid in tanks), rad: a quarter degree, then bisection.
+const SETTLED_SCAN_STEP_RAD: f64 = 0.25 * core::f64::consts::PI / 180.0;
+const SETTLED_BISECTIONS: usize = 40;
+
+/// Overturn angle with the liquid settling as the slope rises: the smallest
+/// slope at which the index of the support in force reaches zero, found by a
+/// scan and bisection (the centre of gravity has no closed form then).
+fn settled_overturn(
+    support: &Support,
+    heading_from_uphill_rad: f64,
+) -> Result<Overturn, StabilityError> {
+    let downhill = -turn(support.longitudinal(), -heading_from_uphill_rad);
+    let g_at = |slope: f64| {
+        let (s, c) = libm::sincos(slope);
+        let g = crate::STANDARD_GRAVITY_M_S2;
+        glam::DVec3::new(downhill.x * g * s, downhill.y * g * s, -g * c)
+    };
+    let min_si = |slope: f64| -> Result<(f64, EdgeSide), StabilityError> {
+        let r = support.evaluate(g_at(slope))?;
+        Ok(if r.si_roll <= r.si_pitch {
+            (r.si_roll, r.roll_edge)
+        } else {
+            (r.si_pitch, r.pitch_edge)
+        })
+    };
+    let top = core::f64::consts::FRAC_PI_2 - SETTLED_SCAN_STEP_RAD;
+    let mut lo = 0.0;
+    let mut hi = None;
+    let mut a = SETTLED_SCAN_STEP_RAD;
+    while a < top {
+        // The liquid can leave the polygon while settling: that is tipping.
+        let tipped = match min_si(a) {
+            Ok((si, _)) => si < 0.0,
+            Err(StabilityError::CgOutsideSupport { .. }) => true,
+            Err(e) => return Err(e),
+        };
+        if tipped {
+            hi = Some(a);
+            break;
+        }
+        lo = a;
+        a += SETTLED_SCAN_STEP_RAD;
+    }
+    let Some(mut hi) = hi else {
+        return Err(StabilityError::NoEdgeOfClass("downhill"));
+    };
+    for _ in 0..SETTLED_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        match min_si(mid) {
+            Ok((si, _)) if si >= 0.0 => lo = mid,
+            _ => hi = mid,
+        }
+    }
+    let (_, edge) = min_si(lo)?;
+    Ok(Overturn {
+        angle_rad: 0.5 * (lo + hi),
+        edge,
+        axle_free_rad: None,
     })
 }
 
@@ -152,7 +217,7 @@ const MINIMA_REFINE_TOL_RAD: f64 = 1e-9;
 /// refinement around the lowest point of each class.
 pub fn map_minima(stance: &Stance) -> Result<MapMinima, StabilityError> {
     let support = Support::new(stance)?;
-    if support.pivot().is_some() {
+    if support.pivot().is_some() || support.has_liquid() {
         return numeric_minima(&support);
     }
     let h = support.cg_m().z;

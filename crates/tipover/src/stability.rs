@@ -260,6 +260,9 @@ pub struct Support {
     longitudinal: DVec2,
     ground: GroundEdges,
     pivot: Option<crate::pivot::PivotSupport>,
+    /// With liquid in tanks, the stance: the centre of gravity then depends
+    /// on gravity, and the support is rebuilt for each evaluation.
+    liquid: Option<Stance>,
 }
 
 impl Support {
@@ -295,6 +298,7 @@ impl Support {
             longitudinal: stance.longitudinal,
             ground,
             pivot,
+            liquid: stance.liquid.is_some().then_some(*stance),
         })
     }
 
@@ -304,9 +308,32 @@ impl Support {
         &self.polygon
     }
 
-    /// Centre of gravity, m, in the stance's frame (z its height).
+    /// Centre of gravity, m, in the stance's frame (z its height); with
+    /// liquid in tanks, with the liquid at rest.
     pub fn cg_m(&self) -> DVec3 {
         self.ground.cg_m
+    }
+
+    /// True when the centre of gravity depends on gravity (liquid in tanks).
+    pub fn has_liquid(&self) -> bool {
+        self.liquid.is_some()
+    }
+
+    /// With liquid in tanks: the support with the liquid settled under `g`
+    /// (free surface perpendicular to it). `None` without liquid.
+    pub fn settled(&self, g: DVec3) -> Result<Option<Support>, StabilityError> {
+        let Some(stance) = &self.liquid else {
+            return Ok(None);
+        };
+        let Some(liquid) = &stance.liquid else {
+            return Ok(None);
+        };
+        let moved = Stance {
+            cg_m: liquid.cg_m(g),
+            liquid: None,
+            ..*stance
+        };
+        Support::new(&moved).map(Some)
     }
 
     /// Unit vector along the vehicle's longitudinal axis, in the stance's frame.
@@ -329,6 +356,9 @@ impl Support {
     pub fn evaluate(&self, gravity_m_s2: DVec3) -> Result<Stability, StabilityError> {
         let g = gravity_m_s2;
         check_gravity(g)?;
+        if let Some(settled) = self.settled(g)? {
+            return settled.evaluate(g);
+        }
         let p = project(self.ground.cg_m, g);
         let (mut roll, mut pitch) = (Best::new(), Best::new());
         self.ground.scan(p, g, &mut roll, &mut pitch);
@@ -512,6 +542,7 @@ mod tests {
             cg_m: DVec3::new(1.0, 0.0, h),
             longitudinal: DVec2::X,
             pivot: None,
+            liquid: None,
         }
     }
 

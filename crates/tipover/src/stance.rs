@@ -64,6 +64,9 @@ pub struct Stance {
     pub longitudinal: DVec2,
     /// A front axle on a longitudinal pivot, if the vehicle has one.
     pub pivot: Option<Pivot>,
+    /// Liquid in tanks, if any: its centre of gravity follows the effective
+    /// gravity, and `cg_m` is then the system's with the liquid at rest.
+    pub liquid: Option<crate::vehicle::Liquid>,
 }
 
 /// A front axle carried on a longitudinal pivot (SPEC section 9), placed.

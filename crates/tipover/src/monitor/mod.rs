@@ -21,7 +21,7 @@
 //!    centre of gravity: its lever arm is not corrected.
 //! 6. The lower of the two indices (the governing index) drives the warnings
 //!    ([`warning`]); its level and rate from a ramp-following tracker
-//!    ([`trend`]) give the predicted time to reach the Danger threshold.
+//!    (`trend`) give the predicted time to reach the Danger threshold.
 //!
 //! The support polygon is built in the body frame once, and again only when the
 //! articulation angle read from an articulated vehicle changes by more than

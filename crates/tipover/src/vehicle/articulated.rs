@@ -9,7 +9,7 @@ use glam::DVec3;
 
 use super::{
     axle, cg_height, cg_inside, finite, limit_angle, positive, AxleSpec, CgSpec, KinematicsError,
-    VehicleError,
+    TankSpec, VehicleError, MAX_TANKS,
 };
 use crate::math::{asin, atan, cos, sin, sqrt};
 use crate::stance::{Frame2, Pose, Stance};
@@ -45,6 +45,7 @@ pub struct ArticulatedSpec {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Articulated {
     spec: ArticulatedSpec,
+    pub(crate) tanks: [Option<TankSpec>; MAX_TANKS],
 }
 
 impl Articulated {
@@ -68,7 +69,10 @@ impl Articulated {
             )?;
         }
         limit_angle("max_articulation_rad", spec.max_articulation_rad)?;
-        let v = Self { spec };
+        let v = Self {
+            spec,
+            tanks: [None; MAX_TANKS],
+        };
         let t = spec.max_articulation_rad;
         for (angle, position) in [
             (0.0, "straight ahead"),
@@ -176,6 +180,12 @@ impl Articulated {
         let m = rs.mass_kg + fs.mass_kg;
         let cg = (cg_r * rs.mass_kg + cg_f * fs.mass_kg) / m;
         let h = (rs.cg.height_m * rs.mass_kg + fs.cg.height_m * fs.mass_kg) / m;
+        let (cg_m, liquid) = super::tank::place(
+            &self.tanks,
+            |b| if b == super::Body::Front { front } else { rear },
+            m,
+            DVec3::new(cg.x, cg.y, h),
+        );
         Stance {
             contacts: [
                 wheels(&rear, rs, 1.0),
@@ -183,9 +193,10 @@ impl Articulated {
                 wheels(&front, fs, 1.0),
                 wheels(&front, fs, -1.0),
             ],
-            cg_m: DVec3::new(cg.x, cg.y, h),
+            cg_m,
             longitudinal: (front.origin - rear.origin).normalize(),
             pivot: None,
+            liquid,
         }
     }
 }

@@ -7,7 +7,7 @@ use glam::{DVec2, DVec3};
 
 use super::{
     axle, cg_height, cg_inside, finite, limit_angle, positive, CgSpec, KinematicsError, Problem,
-    VehicleError,
+    TankSpec, VehicleError, MAX_TANKS,
 };
 use crate::math::{atan, perp, tan, unit};
 use crate::stance::{Frame2, Pivot, Pose, Stance};
@@ -85,6 +85,7 @@ impl WheelSteer {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Conventional {
     spec: ConventionalSpec,
+    pub(crate) tanks: [Option<TankSpec>; MAX_TANKS],
 }
 
 impl Conventional {
@@ -133,7 +134,10 @@ impl Conventional {
                 limit_angle("front_axle.pivot.stop_rad", stop)?;
             }
         }
-        let v = Self { spec };
+        let v = Self {
+            spec,
+            tanks: [None; MAX_TANKS],
+        };
         let d = spec.max_steer_rad;
         for (steer, position) in [
             (WheelSteer::STRAIGHT, "straight ahead"),
@@ -249,6 +253,12 @@ impl Conventional {
             }
         };
         let cg = f.point(s.cg.forward_m, s.cg.left_m);
+        let (cg_m, liquid) = super::tank::place(
+            &self.tanks,
+            |_| f,
+            s.mass_kg,
+            DVec3::new(cg.x, cg.y, s.cg.height_m),
+        );
         Stance {
             contacts: [
                 rear(rear_half),
@@ -256,7 +266,7 @@ impl Conventional {
                 front(1.0, left),
                 front(-1.0, right),
             ],
-            cg_m: DVec3::new(cg.x, cg.y, s.cg.height_m),
+            cg_m,
             longitudinal: f.x,
             pivot: s.front_axle.pivot.map(|p| {
                 let at = f.point(s.wheelbase_m, 0.0);
@@ -265,6 +275,7 @@ impl Conventional {
                     stop_rad: p.stop_rad,
                 }
             }),
+            liquid,
         }
     }
 }

@@ -8,8 +8,10 @@
 mod added_mass;
 mod articulated;
 mod conventional;
+mod tank;
 
 pub use added_mass::{AddedMass, AddedMassError, Body};
+pub use tank::{box_liquid_centroid, Liquid, PlacedTank, TankSpec, MAX_TANKS};
 
 pub use articulated::{Articulated, ArticulatedSpec, HalfSpec};
 pub use conventional::{
@@ -53,6 +55,12 @@ pub enum Problem {
     /// A kingpin offset that puts the kingpin at or beyond the axle centre.
     #[error("the kingpin offset must be smaller than half the front track")]
     KingpinBeyondCentre,
+    /// A fill fraction outside [0, 1].
+    #[error("must be between 0 (empty) and 1 (full)")]
+    FillOutOfRange,
+    /// More tanks than the fixed capacity.
+    #[error("a vehicle carries at most 4 tanks")]
+    TooManyTanks,
     /// An added mass on a body the vehicle does not have.
     #[error("the body must be `chassis` for a conventional tractor, `front` or `rear` for an articulated one")]
     WrongBody,
@@ -150,12 +158,79 @@ impl Vehicle {
         }
     }
 
-    /// Total mass, kg.
+    /// Total mass, liquid in tanks included, kg.
     pub fn mass_kg(&self) -> f64 {
-        match self {
+        let dry = match self {
             Vehicle::Conventional(v) => v.spec().mass_kg,
             Vehicle::Articulated(v) => v.spec().front.mass_kg + v.spec().rear.mass_kg,
+        };
+        dry + self
+            .tanks()
+            .iter()
+            .flatten()
+            .map(TankSpec::liquid_kg)
+            .sum::<f64>()
+    }
+
+    /// The tanks carried.
+    pub fn tanks(&self) -> &[Option<TankSpec>; MAX_TANKS] {
+        match self {
+            Vehicle::Conventional(v) => &v.tanks,
+            Vehicle::Articulated(v) => &v.tanks,
         }
+    }
+
+    /// The vehicle with `tanks` (replacing any it had), checked again: the
+    /// centre of gravity with the liquid at rest must stay inside the support
+    /// polygon. Errors carry the tank's index.
+    pub fn with_tanks(&self, tanks: &[TankSpec]) -> Result<Vehicle, AddedMassError> {
+        if tanks.len() > MAX_TANKS {
+            return Err(AddedMassError {
+                index: MAX_TANKS,
+                error: VehicleError {
+                    field: "tank",
+                    value: tanks.len() as f64,
+                    problem: Problem::TooManyTanks,
+                },
+            });
+        }
+        let mut list = [None; MAX_TANKS];
+        for (index, t) in tanks.iter().enumerate() {
+            t.check().map_err(|error| AddedMassError { index, error })?;
+            let fits = matches!(
+                (self, t.body),
+                (Vehicle::Conventional(_), Body::Chassis)
+                    | (Vehicle::Articulated(_), Body::Front | Body::Rear)
+            );
+            if !fits {
+                return Err(AddedMassError {
+                    index,
+                    error: VehicleError {
+                        field: "body",
+                        value: f64::NAN,
+                        problem: Problem::WrongBody,
+                    },
+                });
+            }
+            list[index] = Some(*t);
+        }
+        let mut v = *self;
+        match &mut v {
+            Vehicle::Conventional(c) => c.tanks = list,
+            Vehicle::Articulated(a) => a.tanks = list,
+        }
+        let fail = |position| AddedMassError {
+            index: tanks.len().saturating_sub(1),
+            error: VehicleError {
+                field: "fill_fraction",
+                value: f64::NAN,
+                problem: Problem::CgOutsideSupport(position),
+            },
+        };
+        if crate::stability::Support::new(&v.stance_straight()).is_err() {
+            return Err(fail("straight ahead, liquid at rest"));
+        }
+        Ok(v)
     }
 
     /// Smallest radius of the rear axle centre's path, m.

@@ -6,4 +6,5 @@ mod common;
 mod golden;
 mod pivot;
 mod properties;
+mod tanks;
 mod vehicle_files;

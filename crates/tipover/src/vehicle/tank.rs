@@ -1,0 +1,436 @@
+//! Liquid tanks (SPEC section 9): a box fixed to a body, partly filled. In
+//! the quasi-static case the free surface stays perpendicular to the
+//! effective gravity, and the liquid's centre of gravity is the centroid of
+//! the wetted part of the box.
+//!
+//! The wetted part is the box cut by a plane: its volume fixes the plane's
+//! height (found by bisection), its centroid comes from the clipped faces
+//! (fixed arrays, no allocation). While the surface meets only the four
+//! side walls the closed form holds: for a box of length L, width W and fill
+//! depth c with the surface sloping by (a, b) = (-g_x / g_z, -g_y / g_z), the
+//! centroid lies at x = a L^2 / (12 c), y = b W^2 / (12 c),
+//! z = c / 2 + (a^2 L^2 + b^2 W^2) / (24 c) from the floor's centre.
+
+use glam::{DVec2, DVec3};
+
+use super::{cg_height, finite, positive, Body, CgSpec, Problem, VehicleError};
+
+/// Most tanks a vehicle can carry.
+pub const MAX_TANKS: usize = 4;
+
+/// A box tank fixed to a body, its sides along the body's axes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TankSpec {
+    /// The body that carries it.
+    pub body: Body,
+    /// Centre of the tank's floor in that body's frame, m.
+    pub at: CgSpec,
+    /// Inside length along the body's x, m.
+    pub length_m: f64,
+    /// Inside width along the body's y, m.
+    pub width_m: f64,
+    /// Inside height, m.
+    pub height_m: f64,
+    /// Fill, as a fraction of the volume, in [0, 1].
+    pub fill_fraction: f64,
+    /// Liquid density, kg/m^3.
+    pub density_kg_m3: f64,
+}
+
+impl TankSpec {
+    /// Check: positive sizes and density, fill in [0, 1], floor above ground.
+    pub fn check(&self) -> Result<(), VehicleError> {
+        positive("length_m", self.length_m)?;
+        positive("width_m", self.width_m)?;
+        positive("height_m", self.height_m)?;
+        positive("density_kg_m3", self.density_kg_m3)?;
+        finite("fill_fraction", self.fill_fraction)?;
+        if !(0.0..=1.0).contains(&self.fill_fraction) {
+            return Err(VehicleError {
+                field: "fill_fraction",
+                value: self.fill_fraction,
+                problem: Problem::FillOutOfRange,
+            });
+        }
+        finite("at.forward_m", self.at.forward_m)?;
+        finite("at.left_m", self.at.left_m)?;
+        cg_height("at.height_m", self.at.height_m)?;
+        Ok(())
+    }
+
+    /// Mass of the liquid, kg.
+    pub fn liquid_kg(&self) -> f64 {
+        self.density_kg_m3 * self.fill_fraction * self.length_m * self.width_m * self.height_m
+    }
+}
+
+/// A tank placed in a stance's frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlacedTank {
+    /// Centre of the floor, stance frame (z its height), m.
+    pub floor_m: DVec3,
+    /// Unit vector of the tank's length, in the plane.
+    pub x: DVec2,
+    /// Inside length, width, height, m.
+    pub size_m: DVec3,
+    /// Fill fraction.
+    pub fill_fraction: f64,
+    /// Liquid mass, kg.
+    pub liquid_kg: f64,
+}
+
+impl PlacedTank {
+    /// The liquid's centre of gravity under the effective gravity `g`
+    /// (stance frame), stance frame, m.
+    pub fn liquid_cg_m(&self, g: DVec3) -> DVec3 {
+        let y = crate::math::perp(self.x);
+        let gt = DVec3::new(g.truncate().dot(self.x), g.truncate().dot(y), g.z);
+        let c = box_liquid_centroid(self.size_m, self.fill_fraction, gt);
+        self.floor_m
+            + DVec3::new(self.x.x, self.x.y, 0.0) * c.x
+            + DVec3::new(y.x, y.y, 0.0) * c.y
+            + DVec3::Z * c.z
+    }
+}
+
+/// The liquid carried by a stance: its tanks and the dry part of the vehicle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Liquid {
+    tanks: [PlacedTank; MAX_TANKS],
+    count: usize,
+    /// Mass without the liquid, kg.
+    pub dry_mass_kg: f64,
+    /// Centre of gravity without the liquid, stance frame, m.
+    pub dry_cg_m: DVec3,
+}
+
+const NO_TANK: PlacedTank = PlacedTank {
+    floor_m: DVec3::ZERO,
+    x: DVec2::X,
+    size_m: DVec3::ONE,
+    fill_fraction: 0.0,
+    liquid_kg: 0.0,
+};
+
+impl Liquid {
+    /// Tanks placed for a stance; `None` when there are none.
+    pub(crate) fn new(tanks: &[PlacedTank], dry_mass_kg: f64, dry_cg_m: DVec3) -> Option<Self> {
+        if tanks.is_empty() {
+            return None;
+        }
+        let mut list = [NO_TANK; MAX_TANKS];
+        let count = tanks.len().min(MAX_TANKS);
+        list[..count].copy_from_slice(&tanks[..count]);
+        Some(Self {
+            tanks: list,
+            count,
+            dry_mass_kg,
+            dry_cg_m,
+        })
+    }
+
+    /// The tanks.
+    pub fn tanks(&self) -> &[PlacedTank] {
+        &self.tanks[..self.count]
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass_kg(&self) -> f64 {
+        self.dry_mass_kg + self.tanks().iter().map(|t| t.liquid_kg).sum::<f64>()
+    }
+
+    /// The system centre of gravity with the liquid settled under `g`.
+    pub fn cg_m(&self, g: DVec3) -> DVec3 {
+        let mut m = self.dry_mass_kg;
+        let mut moment = self.dry_cg_m * self.dry_mass_kg;
+        for t in self.tanks() {
+            m += t.liquid_kg;
+            moment += t.liquid_cg_m(g) * t.liquid_kg;
+        }
+        moment / m
+    }
+}
+
+/// Centroid of the liquid in a box tank (frame: floor centre, x length,
+/// y width, z up) of inside size `size` and fill `fill`, under gravity `g`
+/// in that frame. Empty and full tanks have it at the box's fill centre.
+pub fn box_liquid_centroid(size: DVec3, fill: f64, g: DVec3) -> DVec3 {
+    let (l, w, h) = (size.x, size.y, size.z);
+    let c = fill * h;
+    if fill <= 0.0 || fill >= 1.0 || !(g.z < 0.0) {
+        return DVec3::new(0.0, 0.0, c / 2.0);
+    }
+    let (a, b) = (-g.x / g.z, -g.y / g.z);
+    // The surface's height at the corners of the floor: within the walls?
+    let reach = (a * l).abs() / 2.0 + (b * w).abs() / 2.0;
+    if c - reach >= 0.0 && c + reach <= h {
+        return DVec3::new(
+            a * l * l / (12.0 * c),
+            b * w * w / (12.0 * c),
+            c / 2.0 + (a * a * l * l + b * b * w * w) / (24.0 * c),
+        );
+    }
+    clipped_centroid(size, fill, g)
+}
+
+/// Eight corners of the box, and its six faces as corner indices in order.
+fn corners(size: DVec3) -> [DVec3; 8] {
+    let (x, y, z) = (size.x / 2.0, size.y / 2.0, size.z);
+    core::array::from_fn(|i| {
+        DVec3::new(
+            if i & 1 == 0 { -x } else { x },
+            if i & 2 == 0 { -y } else { y },
+            if i & 4 == 0 { 0.0 } else { z },
+        )
+    })
+}
+
+const FACES: [[usize; 4]; 6] = [
+    [0, 1, 3, 2], // floor
+    [4, 6, 7, 5], // top
+    [0, 4, 5, 1], // -y wall
+    [2, 3, 7, 6], // +y wall
+    [0, 2, 6, 4], // -x wall
+    [1, 5, 7, 3], // +x wall
+];
+
+/// A small polygon in fixed storage.
+#[derive(Clone, Copy)]
+struct Poly {
+    v: [DVec3; 8],
+    n: usize,
+}
+
+impl Poly {
+    fn push(&mut self, p: DVec3) {
+        if self.n < self.v.len() {
+            self.v[self.n] = p;
+            self.n += 1;
+        }
+    }
+}
+
+/// Volume and first moment of the box cut to the part where up . q <= k.
+fn cut(size: DVec3, up: DVec3, k: f64) -> (f64, DVec3) {
+    let c = corners(size);
+    let mut faces = [Poly {
+        v: [DVec3::ZERO; 8],
+        n: 0,
+    }; 7];
+    let mut cap = Poly {
+        v: [DVec3::ZERO; 8],
+        n: 0,
+    };
+    for (fi, face) in FACES.iter().enumerate() {
+        let mut out = Poly {
+            v: [DVec3::ZERO; 8],
+            n: 0,
+        };
+        for j in 0..4 {
+            let (p, q) = (c[face[j]], c[face[(j + 1) % 4]]);
+            let (fp, fq) = (up.dot(p) - k, up.dot(q) - k);
+            if fp <= 0.0 {
+                out.push(p);
+            }
+            if (fp < 0.0 && fq > 0.0) || (fp > 0.0 && fq < 0.0) {
+                let x = p + (q - p) * (fp / (fp - fq));
+                out.push(x);
+                cap.push(x);
+            }
+        }
+        faces[fi] = out;
+    }
+    // The cap: the crossing points (each found twice), ordered round their mean.
+    let mut pts = Poly {
+        v: [DVec3::ZERO; 8],
+        n: 0,
+    };
+    for i in 0..cap.n {
+        if !pts.v[..pts.n]
+            .iter()
+            .any(|p| (*p - cap.v[i]).length_squared() < 1e-24)
+        {
+            pts.push(cap.v[i]);
+        }
+    }
+    if pts.n >= 3 {
+        let m = pts.v[..pts.n].iter().copied().sum::<DVec3>() / pts.n as f64;
+        let e1 = (pts.v[0] - m).normalize_or_zero();
+        let e2 = up.cross(e1);
+        let angle = |p: DVec3| crate::math::atan2((p - m).dot(e2), (p - m).dot(e1));
+        // Insertion sort by angle (at most six points).
+        for i in 1..pts.n {
+            let mut j = i;
+            while j > 0 && angle(pts.v[j]) < angle(pts.v[j - 1]) {
+                pts.v.swap(j, j - 1);
+                j -= 1;
+            }
+        }
+        faces[6] = pts;
+    }
+    // A point inside: the mean of every vertex kept.
+    let (mut sum, mut count) = (DVec3::ZERO, 0.0);
+    for f in &faces {
+        for p in &f.v[..f.n] {
+            sum += *p;
+            count += 1.0;
+        }
+    }
+    if count == 0.0 {
+        return (0.0, DVec3::ZERO);
+    }
+    let r0 = sum / count;
+    let (mut vol, mut moment) = (0.0, DVec3::ZERO);
+    for f in &faces {
+        for i in 1..f.n.saturating_sub(1) {
+            let (a, b, d) = (f.v[0] - r0, f.v[i] - r0, f.v[i + 1] - r0);
+            let v = a.dot(b.cross(d)).abs() / 6.0;
+            vol += v;
+            moment += (r0 * 4.0 + a + b + d) / 4.0 * v;
+        }
+    }
+    (vol, moment)
+}
+
+/// Bisection steps for the surface height: halves the bracket to 1e-15 of
+/// the box's reach in 50 steps, below any physical resolution.
+const SURFACE_STEPS: usize = 50;
+
+fn clipped_centroid(size: DVec3, fill: f64, g: DVec3) -> DVec3 {
+    let up = -g.normalize();
+    let target = fill * size.x * size.y * size.z;
+    let c = corners(size);
+    let (mut lo, mut hi) = c
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            let f = up.dot(*p);
+            (lo.min(f), hi.max(f))
+        });
+    for _ in 0..SURFACE_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if cut(size, up, mid).0 < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let (v, m) = cut(size, up, 0.5 * (lo + hi));
+    if v > 0.0 {
+        m / v
+    } else {
+        DVec3::new(0.0, 0.0, 0.0)
+    }
+}
+
+/// Place a vehicle's tanks in a stance: each in the frame of its body. Gives
+/// the system centre of gravity with the liquid at rest (level with the
+/// body) and the liquid's description, `None` without tanks.
+pub(crate) fn place(
+    tanks: &[Option<TankSpec>; MAX_TANKS],
+    frame_of: impl Fn(Body) -> crate::stance::Frame2,
+    dry_mass_kg: f64,
+    dry_cg_m: DVec3,
+) -> (DVec3, Option<Liquid>) {
+    let mut placed = [NO_TANK; MAX_TANKS];
+    let mut n = 0;
+    for t in tanks.iter().flatten() {
+        let f = frame_of(t.body);
+        let p = f.point(t.at.forward_m, t.at.left_m);
+        placed[n] = PlacedTank {
+            floor_m: DVec3::new(p.x, p.y, t.at.height_m),
+            x: f.x,
+            size_m: DVec3::new(t.length_m, t.width_m, t.height_m),
+            fill_fraction: t.fill_fraction,
+            liquid_kg: t.liquid_kg(),
+        };
+        n += 1;
+    }
+    match Liquid::new(&placed[..n], dry_mass_kg, dry_cg_m) {
+        None => (dry_cg_m, None),
+        Some(l) => (l.cg_m(DVec3::NEG_Z), Some(l)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TOL: f64 = 1e-9;
+
+    #[test]
+    fn level_tank_has_its_centroid_at_half_the_fill() {
+        let c = box_liquid_centroid(DVec3::new(2.0, 1.0, 1.0), 0.4, DVec3::new(0.0, 0.0, -9.8));
+        assert!((c - DVec3::new(0.0, 0.0, 0.2)).length() < TOL);
+    }
+
+    #[test]
+    fn clipping_agrees_with_the_closed_form_while_the_surface_meets_the_walls() {
+        let size = DVec3::new(2.0, 1.2, 1.0);
+        for (fill, gx, gy) in [
+            (0.5, 1.0, 0.0),
+            (0.4, 0.0, 2.0),
+            (0.6, 0.7, -1.1),
+            (0.5, 0.0, 0.0),
+        ] {
+            let g = DVec3::new(gx, gy, -9.8);
+            let closed = box_liquid_centroid(size, fill, g);
+            let clipped = clipped_centroid(size, fill, g);
+            assert!(
+                (closed - clipped).length() < 1e-9,
+                "{fill} {gx} {gy}: {closed} vs {clipped}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_liquid_stays_inside_the_tank_and_moves_downhill() {
+        let size = DVec3::new(1.5, 1.0, 0.8);
+        for fill in [0.05, 0.3, 0.5, 0.9, 0.99] {
+            for k in 0..24 {
+                let a = k as f64 * core::f64::consts::TAU / 24.0;
+                let g = DVec3::new(6.0 * a.cos(), 6.0 * a.sin(), -7.0);
+                let c = box_liquid_centroid(size, fill, g);
+                assert!(
+                    c.x.abs() <= size.x / 2.0 && c.y.abs() <= size.y / 2.0,
+                    "{c}"
+                );
+                assert!(c.z >= 0.0 && c.z <= size.z, "{c}");
+                // The centroid moves with the horizontal pull of gravity.
+                assert!(
+                    c.x * g.x + c.y * g.y >= -1e-12,
+                    "fill {fill}, angle {a}: {c}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_steep_tilt_empties_the_high_end_and_the_volume_is_kept() {
+        let size = DVec3::new(2.0, 1.0, 1.0);
+        let g = DVec3::new(9.8, 0.0, -2.0); // surface far steeper than the box's diagonal
+        let up = -g.normalize();
+        let c = box_liquid_centroid(size, 0.3, g);
+        assert!(c.x > 0.5, "the liquid gathers at the +x end: {c}");
+        // The bisection found a surface holding the fill's volume.
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for p in corners(size) {
+            lo = lo.min(up.dot(p));
+            hi = hi.max(up.dot(p));
+        }
+        let (mut a, mut b) = (lo, hi);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if cut(size, up, m).0 < 0.6 {
+                a = m
+            } else {
+                b = m
+            }
+        }
+        assert!((cut(size, up, a).0 - 0.6).abs() < 1e-9);
+        assert!(
+            (cut(size, up, hi + 1.0).0 - 2.0).abs() < 1e-9,
+            "a full cut is the whole box"
+        );
+    }
+}

@@ -1,0 +1,186 @@
+//! Liquid tanks: the free surface settles perpendicular to the effective
+//! gravity; closed form for a box tank and the invariants around it.
+
+use std::f64::consts::FRAC_PI_2;
+
+use glam::DVec3;
+use tipover::ground::GroundPlane;
+use tipover::overturn::static_overturn;
+use tipover::stability::{evaluate, Support};
+use tipover::vehicle::{AddedMass, Body, CgSpec, TankSpec, Vehicle};
+
+use crate::common::shipped;
+
+const TOL: f64 = 1e-9;
+
+fn sprayer(fill: f64) -> TankSpec {
+    TankSpec {
+        body: Body::Chassis,
+        at: CgSpec {
+            forward_m: 0.5,
+            left_m: 0.0,
+            height_m: 0.5,
+        },
+        length_m: 0.6,
+        width_m: 0.7,
+        height_m: 0.5,
+        fill_fraction: fill,
+        density_kg_m3: 1000.0,
+    }
+}
+
+fn tractor_with(fill: f64) -> Vehicle {
+    shipped("mazzetto2013-conventional.toml")
+        .with_tanks(&[sprayer(fill)])
+        .unwrap()
+}
+
+/// The same liquid mass frozen at its level-ground position.
+fn tractor_frozen(fill: f64) -> Vehicle {
+    let t = sprayer(fill);
+    let m = AddedMass {
+        mass_kg: t.liquid_kg(),
+        body: Body::Chassis,
+        at: CgSpec {
+            forward_m: t.at.forward_m,
+            left_m: t.at.left_m,
+            height_m: t.at.height_m + fill * t.height_m / 2.0,
+        },
+    };
+    shipped("mazzetto2013-conventional.toml")
+        .with_added_masses(&[m])
+        .unwrap()
+}
+
+#[test]
+fn side_slope_closed_form_for_a_box_tank() {
+    // On a side slope the surface tilts by the slope across the tank: the
+    // liquid's centroid moves b W^2 / (12 c) sideways and rises by
+    // b^2 W^2 / (24 c), b = tan(slope) (within the walls: 0.175 of 0.35 m).
+    let fill = 0.5;
+    let v = tractor_with(fill);
+    let st = v.stance_straight();
+    let slope = 12f64.to_radians();
+    let g = GroundPlane::new(slope, FRAC_PI_2).unwrap().gravity_m_s2();
+    let t = sprayer(fill);
+    let (w, c, b) = (t.width_m, fill * t.height_m, slope.tan());
+    let liquid = DVec3::new(
+        t.at.forward_m,
+        b * w * w / (12.0 * c),
+        t.at.height_m + c / 2.0 + b * b * w * w / (24.0 * c),
+    );
+    let dry = shipped("mazzetto2013-conventional.toml");
+    let dry_cg = dry.stance_straight().cg_m;
+    let (md, ml) = (dry.mass_kg(), t.liquid_kg());
+    let cg = (dry_cg * md + liquid * ml) / (md + ml);
+    let expected = evaluate(
+        &tipover::stance::Stance {
+            cg_m: cg,
+            liquid: None,
+            ..st
+        },
+        g,
+    )
+    .unwrap();
+    let got = Support::new(&st).unwrap().evaluate(g).unwrap();
+    assert!(
+        (got.si_roll - expected.si_roll).abs() < TOL,
+        "{} vs {}",
+        got.si_roll,
+        expected.si_roll
+    );
+    assert!((got.roll_margin_rad() - expected.roll_margin_rad()).abs() < TOL);
+}
+
+#[test]
+fn a_half_full_tank_is_less_stable_than_the_same_liquid_frozen() {
+    let (wet, frozen) = (tractor_with(0.5), tractor_frozen(0.5));
+    for heading_deg in [60.0f64, 90.0, 120.0, 180.0, 270.0] {
+        let h = heading_deg.to_radians();
+        let a = static_overturn(&wet.stance_straight(), h)
+            .unwrap()
+            .angle_rad;
+        let b = static_overturn(&frozen.stance_straight(), h)
+            .unwrap()
+            .angle_rad;
+        assert!(a < b, "heading {heading_deg}: sloshing {a} vs frozen {b}");
+    }
+}
+
+#[test]
+fn a_full_or_an_empty_tank_does_not_slosh() {
+    for fill in [0.0, 1.0] {
+        let frozen = if fill > 0.0 {
+            tractor_frozen(fill)
+        } else {
+            shipped("mazzetto2013-conventional.toml")
+        };
+        let wet = tractor_with(fill);
+        let h = FRAC_PI_2;
+        let a = static_overturn(&wet.stance_straight(), h)
+            .unwrap()
+            .angle_rad;
+        let b = static_overturn(&frozen.stance_straight(), h)
+            .unwrap()
+            .angle_rad;
+        // The settled path finds the root by bisection: 40 halvings of a
+        // quarter degree leave far less than 1e-9 rad.
+        assert!((a - b).abs() < 1e-9, "fill {fill}: {a} vs {b}");
+    }
+    assert_eq!(
+        shipped("mazzetto2013-conventional.toml")
+            .with_tanks(&[])
+            .unwrap(),
+        shipped("mazzetto2013-conventional.toml")
+    );
+}
+
+#[test]
+fn level_ground_is_100_with_liquid() {
+    let v = tractor_with(0.4);
+    let r = evaluate(&v.stance_straight(), GroundPlane::level().gravity_m_s2()).unwrap();
+    assert!((r.si_roll - 100.0).abs() < TOL && (r.si_pitch - 100.0).abs() < TOL);
+    assert!((v.mass_kg() - (950.0 + 0.4 * 0.6 * 0.7 * 0.5 * 1000.0)).abs() < TOL);
+}
+
+#[test]
+fn bad_tanks_are_refused() {
+    let v = shipped("mazzetto2013-conventional.toml");
+    let e = v
+        .with_tanks(&[TankSpec {
+            fill_fraction: 1.2,
+            ..sprayer(0.5)
+        }])
+        .unwrap_err();
+    assert_eq!(e.error.field, "fill_fraction");
+    let e = v
+        .with_tanks(&[TankSpec {
+            width_m: -1.0,
+            ..sprayer(0.5)
+        }])
+        .unwrap_err();
+    assert_eq!(e.error.field, "width_m");
+    let e = v
+        .with_tanks(&[TankSpec {
+            body: Body::Front,
+            ..sprayer(0.5)
+        }])
+        .unwrap_err();
+    assert_eq!(e.error.field, "body");
+    let e = v.with_tanks(&[sprayer(0.5); 5]).unwrap_err();
+    assert!(e.to_string().contains("at most 4"));
+}
+
+#[test]
+fn tanks_in_a_vehicle_file() {
+    let base = std::fs::read_to_string(
+        crate::common::workspace().join("vehicles/mazzetto2013-conventional.toml"),
+    )
+    .unwrap();
+    let text = format!("{base}\n[[tank]]\nname = \"sprayer\"\nforward_m = 0.5\nleft_m = 0\nfloor_m = 0.5\nlength_m = 0.6\nwidth_m = 0.7\nheight_m = 0.5\nfill = 0.5\ndensity_kg_m3 = 1000\n");
+    let f = tipover::file::parse_vehicle(&text).unwrap();
+    assert_eq!(f.vehicle, tractor_with(0.5));
+    let bad = text.replace("fill = 0.5", "fill = 1.5");
+    let e = tipover::file::parse_vehicle(&bad).unwrap_err().to_string();
+    assert!(e.contains("tank[0].fill") && e.contains("sprayer"), "{e}");
+}
