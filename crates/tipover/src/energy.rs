@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 
-use crate::stability::{StabilityError, Support};
+use crate::stability::{project, StabilityError, Support};
 
 /// Energy stability margin, m: the smallest rise over each class of axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,9 +64,11 @@ impl Support {
             );
         }
         if let Some(pivot) = self.pivot() {
-            for ax in &pivot.axes {
-                let inside = ax.distance_m(p, g) >= 0.0;
-                offer(true, ax.a, (ax.b - ax.a).normalize(), inside);
+            for ax in pivot.axes() {
+                // Each part rises about its own axes.
+                let inside = ax.distance_m(project(ax.cg, g), g) >= 0.0;
+                let e = rise_m(ax.cg - ax.a, (ax.b - ax.a).normalize(), up);
+                roll = roll.min(if inside { e } else { -e });
             }
         }
         Ok(EnergyMargin {

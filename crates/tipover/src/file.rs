@@ -354,6 +354,15 @@ struct PivotFile {
     stop_deg: Option<Num>,
 }
 
+impl PivotFile {
+    fn spec(&self) -> PivotSpec {
+        PivotSpec {
+            height_m: *self.height_m.get_ref(),
+            stop_rad: self.stop_deg.as_ref().map(|d| d.get_ref().to_radians()),
+        }
+    }
+}
+
 impl AxleFile {
     fn span_of(&self, field: &str) -> Option<Range<usize>> {
         Some(match field {
@@ -408,10 +417,7 @@ impl ConventionalFile {
                     .kingpin_offset_m
                     .as_ref()
                     .map_or(0.0, |v| *v.get_ref()),
-                pivot: self.front_axle.pivot.as_ref().map(|p| PivotSpec {
-                    height_m: *p.height_m.get_ref(),
-                    stop_rad: p.stop_deg.as_ref().map(|d| d.get_ref().to_radians()),
-                }),
+                pivot: self.front_axle.pivot.as_ref().map(PivotFile::spec),
             },
             rear_axle: AxleSpec {
                 track_m: *self.rear_axle.track_m.get_ref(),
@@ -479,6 +485,7 @@ struct ArticulatedFile {
     name: String,
     source: Option<String>,
     max_articulation_deg: Num,
+    roll_joint: Option<PivotFile>,
     front: HalfFile,
     rear: HalfFile,
     #[serde(default)]
@@ -493,12 +500,18 @@ impl ArticulatedFile {
             front: self.front.spec(),
             rear: self.rear.spec(),
             max_articulation_rad: self.max_articulation_deg.get_ref().to_radians(),
+            roll_joint: self.roll_joint.as_ref().map(PivotFile::spec),
         }
     }
     fn span_of(&self, field: &str) -> Option<Range<usize>> {
         let (head, rest) = field.split_once('.').unwrap_or((field, ""));
         match head {
             "max_articulation_rad" => Some(self.max_articulation_deg.span()),
+            "roll_joint" => match rest {
+                "height_m" => Some(self.roll_joint.as_ref()?.height_m.span()),
+                "stop_rad" => Some(self.roll_joint.as_ref()?.stop_deg.as_ref()?.span()),
+                _ => None,
+            },
             "front" => self.front.span_of(rest),
             "rear" => self.rear.span_of(rest),
             _ => None,

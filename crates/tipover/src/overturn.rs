@@ -15,7 +15,7 @@
 use glam::DVec2;
 
 use crate::math::{atan, atan2, perp, unit, wrap_tau};
-use crate::stability::{EdgeSide, GroundEdges, StabilityError, Support};
+use crate::stability::{EdgeSide, GroundEdges, RollPart, StabilityError, Support};
 use crate::stance::Stance;
 
 /// Where and how a vehicle tips over.
@@ -30,6 +30,9 @@ pub struct Overturn {
     /// a rigid vehicle, an axle without stops, or a tip about the front or
     /// rear edge.
     pub axle_free_rad: Option<f64>,
+    /// With a roll joint, the part that tips first (an articulated tractor's
+    /// front or rear half); the whole vehicle otherwise.
+    pub part: RollPart,
 }
 
 /// The lowest points of the stability map, with their headings.
@@ -79,8 +82,8 @@ pub fn support_overturn(
     let uphill = turn(support.longitudinal(), -heading_from_uphill_rad);
     let mut best = ground_overturn(support.ground(), uphill).map(|(t, e)| (t, e, None));
     if let Some(pivot) = support.pivot() {
-        for (i, ax) in pivot.axes.iter().enumerate() {
-            if let Some(t) = ax.overturn_tan(support.cg_m(), -uphill) {
+        for (i, ax) in pivot.axes().iter().enumerate() {
+            if let Some(t) = ax.overturn_tan(-uphill) {
                 if best.is_none_or(|(bt, _, _)| t < bt) {
                     best = Some((t, ax.side, Some(i)));
                 }
@@ -88,10 +91,15 @@ pub fn support_overturn(
         }
     }
     let (t, edge, axis) = best.ok_or(StabilityError::NoEdgeOfClass("downhill"))?;
+    let part = match (axis, support.pivot()) {
+        (Some(i), Some(p)) => p.axes()[i].part,
+        _ => RollPart::Whole,
+    };
     let free = Overturn {
         angle_rad: atan(t),
         edge,
         axle_free_rad: None,
+        part,
     };
     let (Some(i), Some(stops)) = (axis, support.pivot().and_then(|p| p.stops.as_ref())) else {
         return Ok(free);
@@ -107,6 +115,7 @@ pub fn support_overturn(
             angle_rad: atan(t2),
             edge: edge2,
             axle_free_rad: Some(free.angle_rad),
+            part,
         },
         _ => Overturn {
             axle_free_rad: Some(free.angle_rad),
@@ -169,11 +178,17 @@ fn settled_overturn(
             _ => hi = mid,
         }
     }
-    let (_, edge) = min_si(lo)?;
+    let r = support.evaluate(g_at(lo))?;
+    let (edge, part) = if r.si_roll <= r.si_pitch {
+        (r.roll_edge, r.roll_part)
+    } else {
+        (r.pitch_edge, RollPart::Whole)
+    };
     Ok(Overturn {
         angle_rad: 0.5 * (lo + hi),
         edge,
         axle_free_rad: None,
+        part,
     })
 }
 
@@ -249,6 +264,7 @@ pub fn map_minima(stance: &Stance) -> Result<MapMinima, StabilityError> {
         angle_rad: atan(d / h),
         edge,
         axle_free_rad: None,
+        part: RollPart::Whole,
     };
     let exact = MapMinima {
         lateral: at(lat),

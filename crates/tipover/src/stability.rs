@@ -79,6 +79,8 @@ pub struct Stability {
     pub projected_cg_m: DVec2,
     /// The support the values refer to.
     pub phase: SupportPhase,
+    /// The part whose tipping gives `si_roll`.
+    pub roll_part: RollPart,
 }
 
 impl Stability {
@@ -235,7 +237,31 @@ impl GroundEdges {
     }
 }
 
-/// Which support is in force (SPEC section 9: the pivoting front axle).
+/// Which part of the vehicle an index refers to (SPEC section 9: with a roll
+/// joint each part tips about its own axes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RollPart {
+    /// The whole vehicle.
+    Whole,
+    /// The part on the rear wheels (an articulated tractor's rear half).
+    Rear,
+    /// The part on the front wheels (an articulated tractor's front half).
+    Front,
+}
+
+impl RollPart {
+    /// Lower-case name, for tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            RollPart::Whole => "whole",
+            RollPart::Rear => "rear-half",
+            RollPart::Front => "front-half",
+        }
+    }
+}
+
+/// Which support is in force (SPEC section 9: a pivoting front axle or a
+/// roll joint; "axle" below stands for either).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SupportPhase {
     /// A rigid chassis on four wheels (no pivot).
@@ -365,7 +391,10 @@ impl Support {
         let Some(pivot) = &self.pivot else {
             return finish(&roll, &pitch, p, SupportPhase::Rigid);
         };
-        pivot.scan(p, g, &mut roll);
+        for (i, a) in pivot.axes().iter().enumerate() {
+            roll.parts[i] = a.part;
+        }
+        pivot.scan(g, &mut roll);
         if roll.d < 0.0 {
             if let Some(side) = roll.axis {
                 if let Some(r) = pivot.at_stop(side, g) {
@@ -413,6 +442,7 @@ fn finish(
         pitch_margin: (pitch.margin_dot, pitch.margin_cross),
         projected_cg_m: p,
         phase,
+        roll_part: roll.axis.map_or(RollPart::Whole, |i| roll.part_of(i)),
     })
 }
 
@@ -470,8 +500,10 @@ pub(crate) struct Best {
     pub(crate) d: f64,
     d0: f64,
     side: Option<EdgeSide>,
-    /// Which axis through the pivot gave the minimum (0 left, 1 right), if one did.
+    /// Which axis through the joint gave the minimum, if one did.
     pub(crate) axis: Option<usize>,
+    /// The part each axis through the joint belongs to.
+    pub(crate) parts: [RollPart; 4],
     margin_key: f64,
     margin_dot: f64,
     margin_cross: f64,
@@ -484,6 +516,7 @@ impl Best {
             d0: 1.0,
             side: None,
             axis: None,
+            parts: [RollPart::Whole; 4],
             margin_key: f64::INFINITY,
             margin_dot: 0.0,
             margin_cross: 0.0,
@@ -512,6 +545,10 @@ impl Best {
             self.margin_dot = dot;
             self.margin_cross = crs;
         }
+    }
+
+    fn part_of(&self, axis: usize) -> RollPart {
+        self.parts.get(axis).copied().unwrap_or(RollPart::Whole)
     }
 
     pub(crate) fn si(&self) -> f64 {

@@ -69,14 +69,32 @@ pub struct Stance {
     pub liquid: Option<crate::vehicle::Liquid>,
 }
 
-/// A front axle carried on a longitudinal pivot (SPEC section 9), placed.
+/// A longitudinal roll joint between the part on the rear wheels and the
+/// part on the front wheels (SPEC section 9), placed: a pivoting front axle
+/// (a massless front part) or an articulated tractor's oscillating joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pivot {
-    /// The pivot point on the axle's centre line: plane coordinates, `z` its
-    /// height above the plane, m. The pivot axis is parallel to the
-    /// stance's longitudinal axis.
+    /// A point of the joint axis: plane coordinates, `z` its height above
+    /// the plane, m.
     pub point_m: DVec3,
-    /// The stop: the largest roll of the axle relative to the body either
-    /// way, rad; `None` for an axle free to any angle.
+    /// Unit direction of the joint axis in the plane (the axis is parallel
+    /// to the ground).
+    pub axis: DVec2,
+    /// The stop: the largest roll of one part relative to the other either
+    /// way, rad; `None` for a joint free to any angle.
     pub stop_rad: Option<f64>,
+    /// The part on the front wheels: its mass (0 for an axle) and centre of
+    /// gravity. The rear part carries the rest of the stance's mass.
+    pub front: Part,
+    /// The stance's total mass, kg.
+    pub total_mass_kg: f64,
+}
+
+/// A mass and its centre of gravity, plane coordinates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Part {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Centre of gravity, m (`z` its height).
+    pub cg_m: DVec3,
 }

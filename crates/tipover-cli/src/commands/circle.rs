@@ -25,7 +25,9 @@ use crate::vehicle_io;
 /// pitch_margin_deg (the tilt margins: how far the effective gravity must turn
 /// about the weakest edge to tip, degrees), roll_edge and pitch_edge (which
 /// edge), support (the support in force: rigid, or with a pivoting front
-/// axle axle-free or axle-at-stop-left/right), energy_roll_m and
+/// axle or an oscillating joint axle-free or axle-at-stop-left/right),
+/// roll_part (whole, or with an oscillating joint the half that si_roll
+/// refers to), energy_roll_m and
 /// energy_pitch_m (normalised energy stability margin: how far the centre
 /// of gravity must rise to tip, metres), ltr (lateral load transfer ratio,
 /// (right - left) / total, +-1 at lift-off), friction_demand (tangential over
@@ -100,6 +102,8 @@ struct Row {
     pitch_edge: &'static str,
     /// The support the values refer to: rigid, axle-free, axle-at-stop-left/right.
     support: &'static str,
+    /// The part the roll index refers to: whole, rear-half, front-half.
+    roll_part: &'static str,
     energy_roll_m: Option<f64>,
     energy_pitch_m: Option<f64>,
     ltr: Option<f64>,
@@ -221,6 +225,7 @@ fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
                         roll_edge: s.roll_edge.name(),
                         pitch_edge: s.pitch_edge.name(),
                         support: phase_name(s.phase),
+                        roll_part: s.roll_part.name(),
                         energy_roll_m: energy.map(|e| e.roll_m),
                         energy_pitch_m: energy.map(|e| e.pitch_m),
                         ltr: loads.map(|l| l.ltr),
@@ -251,12 +256,12 @@ pub fn run(args: &Args) -> Result<()> {
         TableFormat::Csv => {
             writeln!(
                 out,
-                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,energy_roll_m,energy_pitch_m,ltr,friction_demand,load_rl_n,load_rr_n,load_fl_n,load_fr_n,steer_left_deg,steer_right_deg,articulation_deg"
+                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,roll_part,energy_roll_m,energy_pitch_m,ltr,friction_demand,load_rl_n,load_rr_n,load_fl_n,load_fr_n,steer_left_deg,steer_right_deg,articulation_deg"
             )?;
             for r in &rows {
                 writeln!(
                     out,
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                     r.slope_deg,
                     r.phi_deg,
                     num(r.si_roll, 4),
@@ -266,6 +271,7 @@ pub fn run(args: &Args) -> Result<()> {
                     r.roll_edge,
                     r.pitch_edge,
                     r.support,
+                    r.roll_part,
                     opt(r.energy_roll_m, 5),
                     opt(r.energy_pitch_m, 5),
                     opt(r.ltr, 5),

@@ -17,7 +17,11 @@ use crate::vehicle_io;
 /// from above, in degrees: 0 nose uphill, 90 left side downhill, 180 nose
 /// downhill, 270 right side downhill. Angles in degrees. The lateral and
 /// longitudinal minima are exact (the weakest edge facing straight downhill),
-/// not read off the sampled headings.
+/// not read off the sampled headings, for a rigid vehicle; with a pivoting
+/// axle, an oscillating joint or liquid in tanks they are found numerically.
+/// The part column says which part tips: the whole vehicle, or with an
+/// oscillating joint the rear or front half. With a pivoting axle that has
+/// stops, axle_free_deg is the slope where the free-axle support gave way.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Vehicle file (TOML; see vehicles/README.md).
@@ -50,6 +54,9 @@ struct Point {
     /// With a friction coefficient: `slide` or `overturn`, whichever a
     /// rising slope brings first.
     first: Option<&'static str>,
+    /// The part that tips: `whole`, or with an oscillating joint the
+    /// `rear-half` or `front-half`.
+    part: &'static str,
 }
 
 #[derive(Debug, Serialize)]
@@ -79,6 +86,7 @@ fn point(heading_deg: f64, o: Overturn, slide_deg: Option<f64>) -> Point {
         overturn_deg: o.angle_rad.to_degrees(),
         edge: o.edge.name(),
         axle_free_deg: o.axle_free_rad.map(f64::to_degrees),
+        part: o.part.name(),
         first: slide_deg.map(|s| {
             if s < o.angle_rad.to_degrees() {
                 "slide"
@@ -126,14 +134,18 @@ pub fn run(args: &Args) -> Result<()> {
     let mut out = output::open(args.output.as_deref())?;
     match args.format {
         Format::Csv => {
-            writeln!(out, "heading_deg,overturn_deg,edge,axle_free_deg,first")?;
+            writeln!(
+                out,
+                "heading_deg,overturn_deg,edge,part,axle_free_deg,first"
+            )?;
             for p in &map {
                 writeln!(
                     out,
-                    "{},{},{},{},{}",
+                    "{},{},{},{},{},{}",
                     p.heading_deg,
                     num(p.overturn_deg, 4),
                     p.edge,
+                    p.part,
                     p.axle_free_deg.map_or(String::new(), |a| num(a, 4)),
                     p.first.unwrap_or(""),
                 )?;
@@ -177,18 +189,19 @@ pub fn run(args: &Args) -> Result<()> {
             }
             writeln!(
                 out,
-                "{:>11} {:>12}  {:<5} {:>13}",
+                "{:>11} {:>12}  {:<5} {:<10} {:>13}",
                 "heading_deg",
                 "overturn_deg",
                 "edge",
+                "part",
                 if two_phase { "axle_free_deg" } else { "" }
             )?;
             for p in &map {
                 let free = p.axle_free_deg.map_or(String::new(), |a| format!("{a:.2}"));
                 writeln!(
                     out,
-                    "{:>11} {:>12.2}  {:<5} {:>13}",
-                    p.heading_deg, p.overturn_deg, p.edge, free
+                    "{:>11} {:>12.2}  {:<5} {:<10} {:>13}",
+                    p.heading_deg, p.overturn_deg, p.edge, p.part, free
                 )?;
             }
             writeln!(out)?;

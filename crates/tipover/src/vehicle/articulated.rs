@@ -9,10 +9,10 @@ use glam::DVec3;
 
 use super::{
     axle, cg_height, cg_inside, finite, limit_angle, positive, AxleSpec, CgSpec, KinematicsError,
-    TankSpec, VehicleError, MAX_TANKS,
+    PivotSpec, TankSpec, VehicleError, MAX_TANKS,
 };
 use crate::math::{asin, atan, cos, sin, sqrt};
-use crate::stance::{Frame2, Pose, Stance};
+use crate::stance::{Frame2, Part, Pivot, Pose, Stance};
 use crate::support_polygon::Segment;
 
 /// One half-frame.
@@ -39,6 +39,10 @@ pub struct ArticulatedSpec {
     pub rear: HalfSpec,
     /// Largest articulation angle either way, rad, in (0, pi/2).
     pub max_articulation_rad: f64,
+    /// A passive roll (oscillating) joint at the steering joint, its axis
+    /// along the rear half; `None` for halves that cannot roll relative to
+    /// each other.
+    pub roll_joint: Option<PivotSpec>,
 }
 
 /// A checked articulated tractor.
@@ -69,6 +73,12 @@ impl Articulated {
             )?;
         }
         limit_angle("max_articulation_rad", spec.max_articulation_rad)?;
+        if let Some(j) = spec.roll_joint {
+            positive("roll_joint.height_m", j.height_m)?;
+            if let Some(stop) = j.stop_rad {
+                limit_angle("roll_joint.stop_rad", stop)?;
+            }
+        }
         let v = Self {
             spec,
             tanks: [None; MAX_TANKS],
@@ -195,7 +205,19 @@ impl Articulated {
             ],
             cg_m,
             longitudinal: (front.origin - rear.origin).normalize(),
-            pivot: None,
+            pivot: self.spec.roll_joint.map(|rj| {
+                let point_m = DVec3::new(joint.x, joint.y, rj.height_m);
+                Pivot {
+                    point_m,
+                    axis: rear.x,
+                    stop_rad: rj.stop_rad,
+                    front: Part {
+                        mass_kg: fs.mass_kg,
+                        cg_m: DVec3::new(cg_f.x, cg_f.y, fs.cg.height_m),
+                    },
+                    total_mass_kg: liquid.map_or(m, |l| l.total_mass_kg()),
+                }
+            }),
             liquid,
         }
     }
@@ -241,6 +263,7 @@ mod tests {
             front: half(570.0),
             rear: half(380.0),
             max_articulation_rad: 40f64.to_radians(),
+            roll_joint: None,
         }
     }
 

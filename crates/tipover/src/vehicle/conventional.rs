@@ -10,7 +10,7 @@ use super::{
     TankSpec, VehicleError, MAX_TANKS,
 };
 use crate::math::{atan, perp, tan, unit};
-use crate::stance::{Frame2, Pivot, Pose, Stance};
+use crate::stance::{Frame2, Part, Pivot, Pose, Stance};
 use crate::support_polygon::Segment;
 
 /// An axle's wheels.
@@ -270,9 +270,17 @@ impl Conventional {
             longitudinal: f.x,
             pivot: s.front_axle.pivot.map(|p| {
                 let at = f.point(s.wheelbase_m, 0.0);
+                let point_m = DVec3::new(at.x, at.y, p.height_m);
                 Pivot {
-                    point_m: DVec3::new(at.x, at.y, p.height_m),
+                    point_m,
+                    axis: f.x,
                     stop_rad: p.stop_rad,
+                    // The axle itself is taken as massless.
+                    front: Part {
+                        mass_kg: 0.0,
+                        cg_m: point_m,
+                    },
+                    total_mass_kg: liquid.map_or(s.mass_kg, |l| l.total_mass_kg()),
                 }
             }),
             liquid,

@@ -92,6 +92,7 @@ pub fn articulated_spec(symmetric: bool) -> impl Strategy<Value = ArticulatedSpe
         front,
         rear,
         max_articulation_rad: art.to_radians(),
+        roll_joint: None,
     })
 }
 
@@ -147,6 +148,10 @@ pub fn scaled(v: &Vehicle, k: f64) -> Vehicle {
             Vehicle::articulated(ArticulatedSpec {
                 front: half(s.front),
                 rear: half(s.rear),
+                roll_joint: s.roll_joint.map(|p| PivotSpec {
+                    height_m: p.height_m * k,
+                    ..p
+                }),
                 ..s
             })
             .unwrap()

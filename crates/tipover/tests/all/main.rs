@@ -6,5 +6,6 @@ mod common;
 mod golden;
 mod pivot;
 mod properties;
+mod roll_joint;
 mod tanks;
 mod vehicle_files;
