@@ -210,7 +210,11 @@ impl CircleSetup {
         };
         let (x, y) = (frame.x, frame.y());
         let g_xy = g.truncate();
-        let a = self.cg_acceleration_m_s2(motion);
+        let a = if motion == Motion::STILL {
+            glam::DVec2::ZERO
+        } else {
+            self.cg_acceleration_m_s2(motion)
+        };
         Ok((DVec3::new(g_xy.dot(x) - a.x, g_xy.dot(y) - a.y, g.z), frame))
     }
 

@@ -345,6 +345,16 @@ impl Support {
         self.liquid.is_some()
     }
 
+    /// Evaluation with the liquid settled first (kept out of the hot path).
+    #[cold]
+    #[inline(never)]
+    fn evaluate_settled(&self, g: DVec3) -> Result<Stability, StabilityError> {
+        match self.settled(g)? {
+            Some(settled) => settled.evaluate(g),
+            None => Err(StabilityError::NotFinite("liquid")),
+        }
+    }
+
     /// With liquid in tanks: the support with the liquid settled under `g`
     /// (free surface perpendicular to it). `None` without liquid.
     pub fn settled(&self, g: DVec3) -> Result<Option<Support>, StabilityError> {
@@ -382,8 +392,8 @@ impl Support {
     pub fn evaluate(&self, gravity_m_s2: DVec3) -> Result<Stability, StabilityError> {
         let g = gravity_m_s2;
         check_gravity(g)?;
-        if let Some(settled) = self.settled(g)? {
-            return settled.evaluate(g);
+        if self.liquid.is_some() {
+            return self.evaluate_settled(g);
         }
         let p = project(self.ground.cg_m, g);
         let (mut roll, mut pitch) = (Best::new(), Best::new());
