@@ -174,6 +174,39 @@ fn assess(path: &Path, file: &VehicleFile, radius_m: f64) -> Result<Assessed> {
             ));
         }
     }
+    let joint = match v {
+        Vehicle::Conventional(c) => c.spec().front_axle.pivot.map(|p| ("front axle pivot", p)),
+        Vehicle::Articulated(a) => a.spec().roll_joint.map(|p| ("oscillating joint", p)),
+    };
+    if let Some((name, p)) = joint {
+        data.push(q(format!("{name}, height"), "m", p.height_m, 3));
+        if let Some(stop) = p.stop_rad {
+            data.push(q(
+                format!("{name}, stop either way"),
+                "°",
+                stop.to_degrees(),
+                1,
+            ));
+        }
+    }
+    if !file.added_masses.is_empty() {
+        let added: f64 = file.added_masses.iter().map(|m| m.mass.mass_kg).sum();
+        data.push(q(
+            format!("added masses ({})", file.added_masses.len()),
+            "kg",
+            added,
+            0,
+        ));
+    }
+    if !file.tanks.is_empty() {
+        let liquid: f64 = file.tanks.iter().map(|t| t.tank.liquid_kg()).sum();
+        data.push(q(
+            format!("liquid in tanks ({})", file.tanks.len()),
+            "kg",
+            liquid,
+            0,
+        ));
+    }
     data.push(q(
         "centre of gravity, forward of the rear axle",
         "m",
