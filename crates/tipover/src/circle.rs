@@ -218,6 +218,18 @@ impl CircleSetup {
         Ok((DVec3::new(g_xy.dot(x) - a.x, g_xy.dot(y) - a.y, g.z), frame))
     }
 
+    /// The effective gravity in the rear body's frame at a point of the
+    /// circle, m/s^2: gravity minus the centre of gravity's acceleration.
+    pub fn effective_gravity_m_s2(
+        &self,
+        slope_rad: f64,
+        phi_rad: f64,
+        motion: Motion,
+    ) -> Result<DVec3, CircleError> {
+        self.effective_gravity(slope_rad, phi_rad, motion)
+            .map(|(g, _)| g)
+    }
+
     /// The vehicle in the rear body's frame (rear axle centre, x forward).
     pub fn body_stance(&self) -> Stance {
         self.body

@@ -34,6 +34,9 @@ pub struct VehicleFile {
     pub added_masses: Vec<NamedMass>,
     /// The `[[tank]]` entries, in file order.
     pub tanks: Vec<NamedTank>,
+    /// Tyre vertical stiffness per wheel (rear left, rear right, front left,
+    /// front right), N/m; equal when the file gives none.
+    pub tyre_stiffness_n_m: [f64; 4],
 }
 
 /// A tank with its name from the file.
@@ -107,13 +110,39 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
             let f: ConventionalFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
             let bare = Vehicle::conventional(f.spec())
                 .map_err(|e| vehicle_error(text, &e, f.span_of(e.field)))?;
-            finish(text, f.name, f.source, bare, &f.mass, &f.tank)
+            let stiffness = tyre_stiffness(
+                text,
+                [
+                    (
+                        "rear_axle.tyre_stiffness_n_m",
+                        f.rear_axle.tyre_stiffness_n_m.as_ref(),
+                    ),
+                    (
+                        "front_axle.tyre_stiffness_n_m",
+                        f.front_axle.tyre_stiffness_n_m.as_ref(),
+                    ),
+                ],
+            )?;
+            finish(text, f.name, f.source, bare, &f.mass, &f.tank, stiffness)
         }
         "articulated" => {
             let f: ArticulatedFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
             let bare = Vehicle::articulated(f.spec())
                 .map_err(|e| vehicle_error(text, &e, f.span_of(e.field)))?;
-            finish(text, f.name, f.source, bare, &f.mass, &f.tank)
+            let stiffness = tyre_stiffness(
+                text,
+                [
+                    (
+                        "rear.tyre_stiffness_n_m",
+                        f.rear.tyre_stiffness_n_m.as_ref(),
+                    ),
+                    (
+                        "front.tyre_stiffness_n_m",
+                        f.front.tyre_stiffness_n_m.as_ref(),
+                    ),
+                ],
+            )?;
+            finish(text, f.name, f.source, bare, &f.mass, &f.tank, stiffness)
         }
         other => Err(located(
             text,
@@ -132,6 +161,7 @@ fn finish(
     bare: Vehicle,
     masses: &[MassFile],
     tanks: &[TankFile],
+    tyre_stiffness_n_m: [f64; 4],
 ) -> Result<VehicleFile, FileError> {
     let mut added = Vec::with_capacity(masses.len());
     for (i, m) in masses.iter().enumerate() {
@@ -220,7 +250,38 @@ fn finish(
         bare,
         added_masses: added,
         tanks: named_tanks,
+        tyre_stiffness_n_m,
     })
+}
+
+/// Tyre vertical stiffness per wheel (rear left, rear right, front left,
+/// front right), N/m, from the optional per-axle fields: an axle without one
+/// takes the other's; with neither, all tyres are equal (1 N/m stands for
+/// any equal value: the loads depend only on the ratios).
+fn tyre_stiffness(text: &str, axles: [(&str, Option<&Num>); 2]) -> Result<[f64; 4], FileError> {
+    let mut k = [None, None];
+    for (slot, (field, value)) in k.iter_mut().zip(axles) {
+        if let Some(v) = value {
+            let x = *v.get_ref();
+            if !(x.is_finite() && x > 0.0) {
+                let shown = text.get(v.span()).unwrap_or("");
+                return Err(located(
+                    text,
+                    Some(v.span()),
+                    Some(field),
+                    format!("`{field}` = {shown}: must be greater than zero"),
+                ));
+            }
+            *slot = Some(x);
+        }
+    }
+    let (rear, front) = match k {
+        [Some(r), Some(f)] => (r, f),
+        [Some(r), None] => (r, r),
+        [None, Some(f)] => (f, f),
+        [None, None] => (1.0, 1.0),
+    };
+    Ok([rear, rear, front, front])
 }
 
 /// The body an entry of a `[[mass]]` or `[[tank]]` list is fixed to.
@@ -345,6 +406,7 @@ struct AxleFile {
     tyre_width_m: Num,
     kingpin_offset_m: Option<Num>,
     pivot: Option<PivotFile>,
+    tyre_stiffness_n_m: Option<Num>,
 }
 
 #[derive(Deserialize)]
@@ -400,6 +462,7 @@ struct ConventionalFile {
 struct RearAxleFile {
     track_m: Num,
     tyre_width_m: Num,
+    tyre_stiffness_n_m: Option<Num>,
 }
 
 impl ConventionalFile {
@@ -451,6 +514,7 @@ struct HalfFile {
     joint_to_axle_m: Num,
     track_m: Num,
     tyre_width_m: Num,
+    tyre_stiffness_n_m: Option<Num>,
     cg: CgFile,
 }
 

@@ -42,10 +42,6 @@ pub enum LoadError {
     /// is tipping over and no static loads exist.
     #[error("the vehicle is tipping over: no static wheel loads")]
     Tipping,
-    /// A pivoting front axle: its loads follow from the axle's own balance,
-    /// which is not modelled.
-    #[error("wheel loads are not modelled for a pivoting front axle (lock the axle to get the rigid loads)")]
-    PivotNotModelled,
 }
 
 /// Solve the 3x3 system m x = v by Cramer's rule; `None` if singular.
@@ -81,9 +77,6 @@ pub fn wheel_loads(
     stiffness_n_m: [f64; 4],
 ) -> Result<WheelLoads, LoadError> {
     let g = gravity_m_s2;
-    if stance.pivot.is_some() {
-        return Err(LoadError::PivotNotModelled);
-    }
     if !(mass_kg > 0.0
         && g.is_finite()
         && g.z < 0.0
@@ -103,12 +96,16 @@ pub fn wheel_loads(
     }
     // Loads this small below zero are rounding, not a lifted wheel.
     let floor = -LOAD_ROUNDING * n;
-    let (loads, lifted) = springs(&c, p, n, stiffness_n_m)
-        .filter(|f| f.iter().all(|x| *x >= floor))
-        .map(|f| (f, [false; 4]))
-        .or_else(|| three_wheels(&c, p, n, floor))
-        .or_else(|| two_wheels(&c, p, n))
-        .ok_or(LoadError::Tipping)?;
+    let (loads, lifted) = if let Some(joint) = &stance.pivot {
+        jointed(&c, p, n, g, joint, floor)?
+    } else {
+        springs(&c, p, n, stiffness_n_m)
+            .filter(|f| f.iter().all(|x| *x >= floor))
+            .map(|f| (f, [false; 4]))
+            .or_else(|| three_wheels(&c, p, n, floor))
+            .or_else(|| two_wheels(&c, p, n))
+            .ok_or(LoadError::Tipping)?
+    };
     let left = loads[0] + loads[2];
     let right = loads[1] + loads[3];
     Ok(WheelLoads {
@@ -117,6 +114,81 @@ pub fn wheel_loads(
         friction_demand: g.truncate().length() / -g.z,
         lifted,
     })
+}
+
+/// Loads with a roll joint (a pivoting axle or an oscillating joint): the
+/// four loads are determinate. Besides the whole vehicle's balance (the
+/// loads sum to N through P), the front part's roll balance about the joint
+/// axis: its weight and its contact forces have no net moment about it, the
+/// joint passing none. The tangential forces are taken proportional to the
+/// normal ones (the same friction used at every tyre). When a wheel comes
+/// out lifting, with stops the vehicle rests rigid on the other three; without,
+/// it is tipping.
+fn jointed(
+    c: &[DVec2; 4],
+    p: DVec2,
+    n: f64,
+    g: DVec3,
+    joint: &crate::stance::Pivot,
+    floor: f64,
+) -> Result<([f64; 4], [bool; 4]), LoadError> {
+    let t = g.truncate() / g.z; // tangential force per unit normal load
+    let u = DVec3::new(joint.axis.x, joint.axis.y, 0.0);
+    let j = joint.point_m;
+    let arm = |q: DVec3, f: DVec3| (q - j).cross(f).dot(u);
+    let contact = DVec3::new(t.x, t.y, 1.0);
+    let weight = if joint.front.mass_kg > 0.0 {
+        joint.front.mass_kg * arm(joint.front.cg_m, g)
+    } else {
+        0.0
+    };
+    // Rows: sum of loads, x and y moments about P, the front part's roll.
+    let mut m = [[0.0; 5]; 4];
+    for i in 0..4 {
+        let q = c[i] - p;
+        m[0][i] = 1.0;
+        m[1][i] = q.x;
+        m[2][i] = q.y;
+        m[3][i] = if i >= 2 {
+            arm(DVec3::new(c[i].x, c[i].y, 0.0), contact)
+        } else {
+            0.0
+        };
+    }
+    m[0][4] = n;
+    m[3][4] = -weight;
+    if let Some(f) = solve4(m) {
+        if f.iter().all(|x| *x >= floor) {
+            return Ok((f.map(|x| x.max(0.0)), [false; 4]));
+        }
+    }
+    if joint.stop_rad.is_some() {
+        if let Some(r) = three_wheels(c, p, n, floor) {
+            return Ok(r);
+        }
+    }
+    Err(LoadError::Tipping)
+}
+
+/// Gaussian elimination with partial pivoting on a 4x4 system (the last
+/// column is the right-hand side); `None` if singular.
+fn solve4(mut m: [[f64; 5]; 4]) -> Option<[f64; 4]> {
+    for col in 0..4 {
+        let pivot = (col..4).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))?;
+        if !(m[pivot][col].abs() > 1e-300) {
+            return None;
+        }
+        m.swap(col, pivot);
+        for row in 0..4 {
+            if row != col {
+                let k = m[row][col] / m[col][col];
+                for c in col..5 {
+                    m[row][c] -= k * m[col][c];
+                }
+            }
+        }
+    }
+    Some(core::array::from_fn(|i| m[i][4] / m[i][i]))
 }
 
 /// Relative size of a negative load taken as rounding (of the total).

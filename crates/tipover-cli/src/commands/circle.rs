@@ -32,6 +32,7 @@ use crate::vehicle_io;
 /// of gravity must rise to tip, metres), ltr (lateral load transfer ratio,
 /// (right - left) / total, +-1 at lift-off), friction_demand (tangential over
 /// normal force: the tyres slide where it exceeds the friction coefficient),
+/// failure (with --friction: none, slides, tips or slides+tips),
 /// load_rl_n ... load_fr_n (static wheel loads, newtons, equal tyre
 /// stiffness; empty for a pivoting axle or when tipping), and the steering used: steer_left_deg and steer_right_deg (front
 /// wheels, conventional) and articulation_deg (articulated), positive left.
@@ -63,6 +64,12 @@ pub struct Args {
     /// index only).
     #[arg(long, default_value_t = 0.0)]
     accel: f64,
+    /// Tyre-ground friction coefficient (dimensionless): with it, the
+    /// failure column says what the point does: none, slides (the friction
+    /// demand exceeds it), tips (the index of the support in force is below
+    /// zero), or slides+tips.
+    #[arg(long)]
+    friction: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
     format: TableFormat,
@@ -110,6 +117,8 @@ struct Row {
     friction_demand: Option<f64>,
     /// Rear left, rear right, front left, front right, N.
     loads_n: Option<[f64; 4]>,
+    /// With --friction: none, slides, tips or slides+tips.
+    failure: Option<&'static str>,
     steer_left_deg: f64,
     steer_right_deg: f64,
     articulation_deg: f64,
@@ -142,10 +151,6 @@ fn steering_deg(s: Steering) -> (f64, f64, f64) {
     }
 }
 
-/// The vehicle files give no tyre stiffness: equal tyres (any equal value
-/// gives the same loads).
-const EQUAL_TYRES: [f64; 4] = [1.0; 4];
-
 /// A number or an empty CSV field.
 fn opt(x: Option<f64>, decimals: usize) -> String {
     x.map_or(String::new(), |v| num(v, decimals))
@@ -162,7 +167,7 @@ pub fn phase_name(p: SupportPhase) -> &'static str {
 }
 
 /// Evaluate the sweep: rows for what succeeded, failures for the rest.
-fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
+fn sweep(vehicle: &Vehicle, stiffness: [f64; 4], args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
     let radius_m = args.radius;
     if !(radius_m.is_finite() && radius_m > 0.0) {
         bail!("--radius {radius_m}: the radius must be a positive number of metres");
@@ -211,8 +216,13 @@ fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
             match result {
                 Ok((si_roll, si_pitch, s)) => {
                     let energy = physical.energy_margin(slope, phi, motion).ok();
+                    // Tangential over normal effective gravity: what the tyres must grip.
+                    let demand = physical
+                        .effective_gravity_m_s2(slope, phi, motion)
+                        .ok()
+                        .map(|g| g.truncate().length() / -g.z);
                     let loads = physical
-                        .wheel_loads(slope, phi, motion, EQUAL_TYRES)
+                        .wheel_loads(slope, phi, motion, stiffness)
                         .ok()
                         .and_then(Result::ok);
                     rows.push(Row {
@@ -229,8 +239,16 @@ fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
                         energy_roll_m: energy.map(|e| e.roll_m),
                         energy_pitch_m: energy.map(|e| e.pitch_m),
                         ltr: loads.map(|l| l.ltr),
-                        friction_demand: loads.map(|l| l.friction_demand),
+                        friction_demand: demand,
                         loads_n: loads.map(|l| l.normal_n),
+                        failure: args.friction.zip(demand).map(|(mu, demand)| {
+                            match (demand > mu, s.si_min() < 0.0) {
+                                (false, false) => "none",
+                                (true, false) => "slides",
+                                (false, true) => "tips",
+                                (true, true) => "slides+tips",
+                            }
+                        }),
                         steer_left_deg,
                         steer_right_deg,
                         articulation_deg,
@@ -249,19 +267,19 @@ fn sweep(vehicle: &Vehicle, args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
 
 pub fn run(args: &Args) -> Result<()> {
     let file = vehicle_io::load(&args.vehicle)?;
-    let (rows, failed) = sweep(&file.vehicle, args)
+    let (rows, failed) = sweep(&file.vehicle, file.tyre_stiffness_n_m, args)
         .with_context(|| format!("circle study of {}", args.vehicle.display()))?;
     let mut out = output::open(args.output.as_deref())?;
     match args.format {
         TableFormat::Csv => {
             writeln!(
                 out,
-                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,roll_part,energy_roll_m,energy_pitch_m,ltr,friction_demand,load_rl_n,load_rr_n,load_fl_n,load_fr_n,steer_left_deg,steer_right_deg,articulation_deg"
+                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,roll_part,energy_roll_m,energy_pitch_m,ltr,friction_demand,failure,load_rl_n,load_rr_n,load_fl_n,load_fr_n,steer_left_deg,steer_right_deg,articulation_deg"
             )?;
             for r in &rows {
                 writeln!(
                     out,
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                     r.slope_deg,
                     r.phi_deg,
                     num(r.si_roll, 4),
@@ -276,6 +294,7 @@ pub fn run(args: &Args) -> Result<()> {
                     opt(r.energy_pitch_m, 5),
                     opt(r.ltr, 5),
                     opt(r.friction_demand, 5),
+                    r.failure.unwrap_or(""),
                     opt(r.loads_n.map(|l| l[0]), 1),
                     opt(r.loads_n.map(|l| l[1]), 1),
                     opt(r.loads_n.map(|l| l[2]), 1),

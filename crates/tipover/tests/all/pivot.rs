@@ -255,3 +255,31 @@ proptest! {
         prop_assert!(m_free.lateral.angle_rad <= m_lock.lateral.angle_rad + 1e-6);
     }
 }
+
+/// With a free axle the loads are determinate. The axle balances about its
+/// pivot: a_f (F_left - F_right) + z_p t_y (F_left + F_right) = 0 with
+/// t_y = -tan(slope) the tangential force per unit load, so the downhill front
+/// wheel carries F_front z_p tan(slope) / a_f more than the uphill one.
+#[test]
+fn free_axle_wheel_loads_balance_the_axle_about_its_pivot() {
+    let v = shipped_with_pivot(None);
+    let st = v.stance_straight();
+    for slope_deg in [0.0f64, 10.0, 20.0] {
+        let slope = slope_deg.to_radians();
+        let g = GroundPlane::new(slope, FRAC_PI_2).unwrap().gravity_m_s2();
+        let l = tipover::loads::wheel_loads(&st, g, v.mass_kg(), [1.0; 4]).unwrap();
+        let n = v.mass_kg() * -g.z;
+        assert!((l.normal_n.iter().sum::<f64>() - n).abs() < 1e-9 * n);
+        let (fl, fr) = (l.normal_n[2], l.normal_n[3]);
+        let a_f = 0.3; // contact centres at half the front track
+        let expected = (fl + fr) * 0.45 * slope.tan() / a_f;
+        assert!(
+            ((fl - fr) - expected).abs() < 1e-6 * n,
+            "slope {slope_deg}: {} vs {expected}",
+            fl - fr
+        );
+        // Front axle share by the lever rule along the wheelbase: P is 0.8 m
+        // ahead of the rear axle on a side slope (no longitudinal shift).
+        assert!(((fl + fr) - n * 0.8 / 1.2).abs() < 1e-6 * n);
+    }
+}
