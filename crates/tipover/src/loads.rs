@@ -179,11 +179,12 @@ fn solve4(mut m: [[f64; 5]; 4]) -> Option<[f64; 4]> {
             return None;
         }
         m.swap(col, pivot);
-        for row in 0..4 {
-            if row != col {
-                let k = m[row][col] / m[col][col];
-                for c in col..5 {
-                    m[row][c] -= k * m[col][c];
+        let pivot_row = m[col];
+        for (r, row) in m.iter_mut().enumerate() {
+            if r != col {
+                let k = row[col] / pivot_row[col];
+                for (x, p) in row.iter_mut().zip(pivot_row.iter()).skip(col) {
+                    *x -= k * p;
                 }
             }
         }
