@@ -287,3 +287,28 @@ fn every_shipped_vehicle_file_is_valid() {
     }
     assert!(n >= 4, "found {n} vehicle files");
 }
+
+#[test]
+fn tyre_stiffness_per_axle() {
+    let text = CONVENTIONAL.replace(
+        "tyre_width_m = 0.20",
+        "tyre_width_m = 0.20\ntyre_stiffness_n_m = 200000",
+    );
+    let f = parse_vehicle(&text).unwrap();
+    assert_eq!(
+        f.tyre_stiffness_n_m, [2e5; 4],
+        "the front axle takes the rear's"
+    );
+    assert_eq!(
+        parse_vehicle(CONVENTIONAL).unwrap().tyre_stiffness_n_m,
+        [1.0; 4]
+    );
+    let bad = text.replace("200000", "-5");
+    let e = error(&bad);
+    assert_names(
+        &e,
+        "rear_axle.tyre_stiffness_n_m",
+        Some("tyre_stiffness_n_m"),
+        &bad,
+    );
+}
