@@ -295,14 +295,16 @@ fn tyre_stiffness_per_axle() {
         "tyre_width_m = 0.20\ntyre_stiffness_n_m = 200000",
     );
     let f = parse_vehicle(&text).unwrap();
-    assert_eq!(
-        f.tyre_stiffness_n_m, [2e5; 4],
+    // Read from the file as written: exact, within one rounding.
+    let same = |a: [f64; 4], b: f64| a.iter().all(|x| (x - b).abs() <= 1e-12 * b);
+    assert!(
+        same(f.tyre_stiffness_n_m, 2e5),
         "the front axle takes the rear's"
     );
-    assert_eq!(
+    assert!(same(
         parse_vehicle(CONVENTIONAL).unwrap().tyre_stiffness_n_m,
-        [1.0; 4]
-    );
+        1.0
+    ));
     let bad = text.replace("200000", "-5");
     let e = error(&bad);
     assert_names(
