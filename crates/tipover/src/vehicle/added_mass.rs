@@ -76,27 +76,33 @@ fn composite(mass_kg: f64, cg: CgSpec, added: impl Iterator<Item = AddedMass>) -
 }
 
 impl Vehicle {
+    /// `Ok` if this vehicle has `body`: the chassis of a conventional
+    /// tractor, the front or rear half of an articulated one.
+    pub(crate) fn has_body(&self, body: Body) -> Result<(), VehicleError> {
+        let fits = matches!(
+            (self, body),
+            (Vehicle::Conventional(_), Body::Chassis)
+                | (Vehicle::Articulated(_), Body::Front | Body::Rear)
+        );
+        if fits {
+            Ok(())
+        } else {
+            Err(VehicleError {
+                field: "body",
+                value: f64::NAN,
+                problem: Problem::WrongBody,
+            })
+        }
+    }
+
     /// The vehicle with `masses` added: each body's mass and centre of gravity
     /// become the composite, and the result is checked again (the composite
     /// centre of gravity must stay inside the support polygon).
     pub fn with_added_masses(&self, masses: &[AddedMass]) -> Result<Vehicle, AddedMassError> {
         for (index, m) in masses.iter().enumerate() {
-            m.check().map_err(|error| AddedMassError { index, error })?;
-            let fits = matches!(
-                (self, m.body),
-                (Vehicle::Conventional(_), Body::Chassis)
-                    | (Vehicle::Articulated(_), Body::Front | Body::Rear)
-            );
-            if !fits {
-                return Err(AddedMassError {
-                    index,
-                    error: VehicleError {
-                        field: "body",
-                        value: f64::NAN,
-                        problem: Problem::WrongBody,
-                    },
-                });
-            }
+            m.check()
+                .and_then(|()| self.has_body(m.body))
+                .map_err(|error| AddedMassError { index, error })?;
         }
         let on = |b: Body| masses.iter().copied().filter(move |m| m.body == b);
         let recheck = |e: VehicleError| AddedMassError {

@@ -196,22 +196,9 @@ impl Vehicle {
         }
         let mut list = [None; MAX_TANKS];
         for (index, t) in tanks.iter().enumerate() {
-            t.check().map_err(|error| AddedMassError { index, error })?;
-            let fits = matches!(
-                (self, t.body),
-                (Vehicle::Conventional(_), Body::Chassis)
-                    | (Vehicle::Articulated(_), Body::Front | Body::Rear)
-            );
-            if !fits {
-                return Err(AddedMassError {
-                    index,
-                    error: VehicleError {
-                        field: "body",
-                        value: f64::NAN,
-                        problem: Problem::WrongBody,
-                    },
-                });
-            }
+            t.check()
+                .and_then(|()| self.has_body(t.body))
+                .map_err(|error| AddedMassError { index, error })?;
             list[index] = Some(*t);
         }
         let mut v = *self;
