@@ -15,7 +15,7 @@ use toml::Spanned;
 
 use crate::vehicle::{
     AddedMass, AddedMassError, ArticulatedSpec, AxleSpec, Body, CgSpec, ConventionalSpec,
-    FrontAxleSpec, HalfSpec, PivotSpec, TankSpec, Vehicle, VehicleError,
+    FrontAxleSpec, HalfSpec, PivotSpec, TankShape, TankSpec, Vehicle, VehicleError,
 };
 
 /// A vehicle read from a file.
@@ -200,14 +200,36 @@ fn finish(
             name: t.name.clone(),
             tank: TankSpec {
                 body,
+                shape: match t.shape.as_deref() {
+                    None | Some("box") => TankShape::Box,
+                    Some("cylinder") => TankShape::HorizontalCylinder,
+                    Some(other) => {
+                        return Err(located(
+                            text,
+                            Some(t.length_m.span()),
+                            Some(&format!("tank[{i}].shape")),
+                            format!(
+                            "`tank[{i}].shape` = \"{other}\": it must be \"box\" or \"cylinder\""
+                        ),
+                        ))
+                    }
+                },
                 at: CgSpec {
                     forward_m: *t.forward_m.get_ref(),
                     left_m: *t.left_m.get_ref(),
                     height_m: *t.floor_m.get_ref(),
                 },
                 length_m: *t.length_m.get_ref(),
-                width_m: *t.width_m.get_ref(),
-                height_m: *t.height_m.get_ref(),
+                width_m: t
+                    .width_m
+                    .as_ref()
+                    .or(t.diameter_m.as_ref())
+                    .map_or(f64::NAN, |v| *v.get_ref()),
+                height_m: t
+                    .height_m
+                    .as_ref()
+                    .or(t.diameter_m.as_ref())
+                    .map_or(f64::NAN, |v| *v.get_ref()),
                 fill_fraction: *t.fill.get_ref(),
                 density_kg_m3: *t.density_kg_m3.get_ref(),
             },
@@ -231,8 +253,16 @@ fn finish(
                 "left_m" => Some(t.left_m.span()),
                 "floor_m" => Some(t.floor_m.span()),
                 "length_m" => Some(t.length_m.span()),
-                "width_m" => Some(t.width_m.span()),
-                "height_m" => Some(t.height_m.span()),
+                "width_m" => t
+                    .width_m
+                    .as_ref()
+                    .or(t.diameter_m.as_ref())
+                    .map(|v| v.span()),
+                "height_m" => t
+                    .height_m
+                    .as_ref()
+                    .or(t.diameter_m.as_ref())
+                    .map(|v| v.span()),
                 "fill" => Some(t.fill.span()),
                 "density_kg_m3" => Some(t.density_kg_m3.span()),
                 _ => t
@@ -350,12 +380,14 @@ fn entry_error(
 struct TankFile {
     name: String,
     body: Option<Spanned<String>>,
+    shape: Option<String>,
     forward_m: Num,
     left_m: Num,
     floor_m: Num,
     length_m: Num,
-    width_m: Num,
-    height_m: Num,
+    width_m: Option<Num>,
+    height_m: Option<Num>,
+    diameter_m: Option<Num>,
     fill: Num,
     density_kg_m3: Num,
 }

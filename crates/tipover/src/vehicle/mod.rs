@@ -11,7 +11,10 @@ mod conventional;
 mod tank;
 
 pub use added_mass::{AddedMass, AddedMassError, Body};
-pub use tank::{box_liquid_centroid, Liquid, PlacedTank, TankSpec, MAX_TANKS};
+pub use tank::{
+    box_liquid_centroid, cylinder_liquid_centroid, Liquid, PlacedTank, TankShape, TankSpec,
+    MAX_TANKS,
+};
 
 pub use articulated::{Articulated, ArticulatedSpec, HalfSpec};
 pub use conventional::{
@@ -58,6 +61,9 @@ pub enum Problem {
     /// A fill fraction outside [0, 1].
     #[error("must be between 0 (empty) and 1 (full)")]
     FillOutOfRange,
+    /// A horizontal cylinder whose width and height differ.
+    #[error("a horizontal cylinder's width and height are its diameter and must be equal")]
+    CylinderNotRound,
     /// More tanks than the fixed capacity.
     #[error("a vehicle carries at most 4 tanks")]
     TooManyTanks,

@@ -18,11 +18,23 @@ use super::{cg_height, finite, positive, Body, CgSpec, Problem, VehicleError};
 /// Most tanks a vehicle can carry.
 pub const MAX_TANKS: usize = 4;
 
-/// A box tank fixed to a body, its sides along the body's axes.
+/// The shape of a tank.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TankShape {
+    /// A box, its sides along the body's axes.
+    Box,
+    /// A horizontal cylinder, its axis along the body's x; its diameter is
+    /// the spec's width and height, which must be equal.
+    HorizontalCylinder,
+}
+
+/// A tank fixed to a body.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TankSpec {
     /// The body that carries it.
     pub body: Body,
+    /// Box or horizontal cylinder.
+    pub shape: TankShape,
     /// Centre of the tank's floor in that body's frame, m.
     pub at: CgSpec,
     /// Inside length along the body's x, m.
@@ -44,6 +56,15 @@ impl TankSpec {
         positive("width_m", self.width_m)?;
         positive("height_m", self.height_m)?;
         positive("density_kg_m3", self.density_kg_m3)?;
+        if self.shape == TankShape::HorizontalCylinder
+            && (self.width_m - self.height_m).abs() > 1e-12 * self.height_m
+        {
+            return Err(VehicleError {
+                field: "width_m",
+                value: self.width_m,
+                problem: Problem::CylinderNotRound,
+            });
+        }
         finite("fill_fraction", self.fill_fraction)?;
         if !(0.0..=1.0).contains(&self.fill_fraction) {
             return Err(VehicleError {
@@ -60,7 +81,13 @@ impl TankSpec {
 
     /// Mass of the liquid, kg.
     pub fn liquid_kg(&self) -> f64 {
-        self.density_kg_m3 * self.fill_fraction * self.length_m * self.width_m * self.height_m
+        let section = match self.shape {
+            TankShape::Box => self.width_m * self.height_m,
+            TankShape::HorizontalCylinder => {
+                core::f64::consts::PI * self.height_m * self.height_m / 4.0
+            }
+        };
+        self.density_kg_m3 * self.fill_fraction * self.length_m * section
     }
 }
 
@@ -71,8 +98,10 @@ pub struct PlacedTank {
     pub floor_m: DVec3,
     /// Unit vector of the tank's length, in the plane.
     pub x: DVec2,
-    /// Inside length, width, height, m.
+    /// Inside length, width, height, m (a cylinder: length, diameter, diameter).
     pub size_m: DVec3,
+    /// Box or horizontal cylinder.
+    pub shape: TankShape,
     /// Fill fraction.
     pub fill_fraction: f64,
     /// Liquid mass, kg.
@@ -85,7 +114,12 @@ impl PlacedTank {
     pub fn liquid_cg_m(&self, g: DVec3) -> DVec3 {
         let y = crate::math::perp(self.x);
         let gt = DVec3::new(g.truncate().dot(self.x), g.truncate().dot(y), g.z);
-        let c = box_liquid_centroid(self.size_m, self.fill_fraction, gt);
+        let c = match self.shape {
+            TankShape::Box => box_liquid_centroid(self.size_m, self.fill_fraction, gt),
+            TankShape::HorizontalCylinder => {
+                cylinder_liquid_centroid(self.size_m.x, self.size_m.z / 2.0, self.fill_fraction, gt)
+            }
+        };
         self.floor_m
             + DVec3::new(self.x.x, self.x.y, 0.0) * c.x
             + DVec3::new(y.x, y.y, 0.0) * c.y
@@ -108,6 +142,7 @@ const NO_TANK: PlacedTank = PlacedTank {
     floor_m: DVec3::ZERO,
     x: DVec2::X,
     size_m: DVec3::ONE,
+    shape: TankShape::Box,
     fill_fraction: 0.0,
     liquid_kg: 0.0,
 };
@@ -340,6 +375,7 @@ pub(crate) fn place(
             floor_m: DVec3::new(p.x, p.y, t.at.height_m),
             x: f.x,
             size_m: DVec3::new(t.length_m, t.width_m, t.height_m),
+            shape: t.shape,
             fill_fraction: t.fill_fraction,
             liquid_kg: t.liquid_kg(),
         };
@@ -351,11 +387,173 @@ pub(crate) fn place(
     }
 }
 
+/// The circular segment of a disc of radius `r` beyond a chord at distance
+/// `d` from the centre (the part on the far side of the chord from the
+/// centre when d > 0): area A = r^2 acos(d / r) - d sqrt(r^2 - d^2), and the
+/// distance of its centroid from the centre, (2 / 3) (r^2 - d^2)^(3/2) / A,
+/// on that same side.
+fn segment(r: f64, d: f64) -> (f64, f64) {
+    let d = d.clamp(-r, r);
+    let s = crate::math::sqrt((r * r - d * d).max(0.0));
+    let area = r * r * libm::acos(d / r) - d * s;
+    let arm = if area > 0.0 {
+        2.0 * s * s * s / (3.0 * area)
+    } else {
+        r
+    };
+    (area, arm)
+}
+
+/// Gauss-Legendre nodes and weights on [-1, 1], 16 points: exact for
+/// polynomials to degree 31 along the tank; the liquid's cross-section is
+/// smooth in the position along the axis except where the surface leaves the
+/// shell, where 16 points still give about 1e-6 of the volume.
+const GAUSS16: [(f64, f64); 8] = [
+    (0.095_012_509_837_637_44, 0.189_450_610_455_068_5),
+    (0.281_603_550_779_258_9, 0.182_603_415_044_923_6),
+    (0.458_016_777_657_227_4, 0.169_156_519_395_002_5),
+    (0.617_876_244_402_643_8, 0.149_595_988_816_576_7),
+    (0.755_404_408_355_003, 0.124_628_971_255_533_9),
+    (0.865_631_202_387_831_7, 0.095_158_511_682_492_78),
+    (0.944_575_023_073_232_6, 0.062_253_523_938_647_89),
+    (0.989_400_934_991_649_9, 0.027_152_459_411_754_09),
+];
+
+/// Liquid in a horizontal cylinder of length `l` and radius `r` (frame: the
+/// centre of the floor line, x along the axis, z up), `fill` of its volume,
+/// under gravity `g` in that frame: volume and first moment. Each cross-
+/// section is a disc cut by the surface's trace, a chord whose distance from
+/// the disc's centre changes linearly along the axis.
+fn cylinder_cut(l: f64, r: f64, g: DVec3, d0: f64) -> (f64, DVec3) {
+    // Unit normal of the trace in the cross-section (y, z), pointing up the
+    // surface, and how far the chord moves per metre along the axis.
+    let cross = DVec2::new(g.y, g.z);
+    let up = -cross.normalize();
+    let slope = g.x / cross.length();
+    let (mut vol, mut moment) = (0.0, DVec3::ZERO);
+    for &(node, weight) in &GAUSS16 {
+        for x in [node * l / 2.0, -node * l / 2.0] {
+            let d = d0 + slope * x; // chord's height above the centre along `up`
+                                    // The liquid lies below the chord: the segment beyond -d along -up.
+            let (area, arm) = segment(r, -d);
+            let w = weight * l / 2.0 * area;
+            let c = -up * arm; // centroid of the liquid below the chord
+            vol += w;
+            moment += DVec3::new(x, c.x, c.y + r) * w;
+        }
+    }
+    (vol, moment)
+}
+
+/// Centroid of the liquid in a horizontal cylinder (see [`cylinder_cut`]).
+pub fn cylinder_liquid_centroid(l: f64, r: f64, fill: f64, g: DVec3) -> DVec3 {
+    if fill <= 0.0 || fill >= 1.0 || !(g.z < 0.0) {
+        // At rest or full the liquid's centroid lies on the axis or below it
+        // by the level-segment formula.
+        let level = DVec3::new(0.0, 0.0, -1.0);
+        if fill <= 0.0 || fill >= 1.0 {
+            return DVec3::new(0.0, 0.0, r);
+        }
+        return cylinder_liquid_centroid(l, r, fill, level);
+    }
+    let target = fill * core::f64::consts::PI * r * r * l;
+    let reach = r + (g.x / DVec2::new(g.y, g.z).length()).abs() * l / 2.0;
+    let (mut lo, mut hi) = (-reach, reach);
+    for _ in 0..SURFACE_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if cylinder_cut(l, r, g, mid).0 < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let (v, m) = cylinder_cut(l, r, g, 0.5 * (lo + hi));
+    if v > 0.0 {
+        m / v
+    } else {
+        DVec3::new(0.0, 0.0, r)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     const TOL: f64 = 1e-9;
+
+    #[test]
+    fn cylinder_half_full_level_has_the_half_disc_centroid() {
+        // A half disc's centroid is 4 r / (3 pi) below the axis.
+        let (l, r) = (2.0, 0.5);
+        let c = cylinder_liquid_centroid(l, r, 0.5, DVec3::new(0.0, 0.0, -9.8));
+        assert!(c.x.abs() < 1e-9 && c.y.abs() < 1e-9, "{c}");
+        assert!(
+            (c.z - (r - 4.0 * r / (3.0 * core::f64::consts::PI))).abs() < 1e-9,
+            "{c}"
+        );
+    }
+
+    #[test]
+    fn cylinder_level_at_any_fill_is_the_circular_segment() {
+        // Level liquid of depth h: area A = r^2 acos(1 - h / r) - (r - h) c
+        // with half-chord c = sqrt(2 r h - h^2); its first moment about the
+        // axis is -2 c^3 / 3 (below it) at any depth, so z = r - 2 c^3 / (3 A).
+        let (l, r) = (1.0, 0.5);
+        let area = |h: f64| r * r * (1.0 - h / r).acos() - (r - h) * (2.0 * r * h - h * h).sqrt();
+        for fill in [0.1, 0.25, 0.6, 0.9] {
+            let (mut a, mut b) = (0.0, 2.0 * r);
+            for _ in 0..80 {
+                let m = 0.5 * (a + b);
+                if area(m) < fill * core::f64::consts::PI * r * r {
+                    a = m
+                } else {
+                    b = m
+                }
+            }
+            let h = 0.5 * (a + b);
+            let c = (2.0 * r * h - h * h).sqrt();
+            let z = r - 2.0 * c.powi(3) / (3.0 * area(h));
+            let got = cylinder_liquid_centroid(l, r, fill, DVec3::new(0.0, 0.0, -9.8));
+            assert!((got.z - z).abs() < 1e-8, "fill {fill}: {} vs {z}", got.z);
+            assert!(got.x.abs() < 1e-9 && got.y.abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn cylinder_leaning_sideways_is_the_level_segment_turned() {
+        // Gravity tilted by a in the cross-section: the half-full liquid's
+        // centroid turns with it about the axis, 4 r / (3 pi) from it.
+        let (l, r) = (1.5, 0.4);
+        for a in [0.1f64, 0.4, 0.8] {
+            let g = DVec3::new(0.0, 9.8 * a.sin(), -9.8 * a.cos());
+            let c = cylinder_liquid_centroid(l, r, 0.5, g);
+            let k = 4.0 * r / (3.0 * core::f64::consts::PI);
+            assert!(
+                (c.y - k * a.sin()).abs() < 1e-9 && (c.z - (r - k * a.cos())).abs() < 1e-9,
+                "{a}: {c}"
+            );
+        }
+    }
+
+    #[test]
+    fn cylinder_liquid_stays_inside_and_moves_downhill() {
+        let (l, r) = (1.2, 0.35);
+        for fill in [0.1, 0.5, 0.9] {
+            for k in 0..16 {
+                let a = k as f64 * core::f64::consts::TAU / 16.0;
+                let g = DVec3::new(5.0 * a.cos(), 5.0 * a.sin(), -8.0);
+                let c = cylinder_liquid_centroid(l, r, fill, g);
+                assert!(
+                    c.x.abs() <= l / 2.0 && (c.y * c.y + (c.z - r) * (c.z - r)) <= r * r,
+                    "{c}"
+                );
+                assert!(
+                    c.x * g.x + c.y * g.y >= -1e-9,
+                    "fill {fill}, angle {a}: {c}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn level_tank_has_its_centroid_at_half_the_fill() {

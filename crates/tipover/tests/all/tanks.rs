@@ -7,7 +7,7 @@ use glam::DVec3;
 use tipover::ground::GroundPlane;
 use tipover::overturn::static_overturn;
 use tipover::stability::{evaluate, Support};
-use tipover::vehicle::{AddedMass, Body, CgSpec, TankSpec, Vehicle};
+use tipover::vehicle::{AddedMass, Body, CgSpec, TankShape, TankSpec, Vehicle};
 
 use crate::common::shipped;
 
@@ -16,6 +16,7 @@ const TOL: f64 = 1e-9;
 fn sprayer(fill: f64) -> TankSpec {
     TankSpec {
         body: Body::Chassis,
+        shape: TankShape::Box,
         at: CgSpec {
             forward_m: 0.5,
             left_m: 0.0,
@@ -183,4 +184,66 @@ fn tanks_in_a_vehicle_file() {
     let bad = text.replace("fill = 0.5", "fill = 1.5");
     let e = tipover::file::parse_vehicle(&bad).unwrap_err().to_string();
     assert!(e.contains("tank[0].fill") && e.contains("sprayer"), "{e}");
+}
+
+#[test]
+fn a_horizontal_cylinder_sprayer_tank() {
+    let cyl = TankSpec {
+        shape: TankShape::HorizontalCylinder,
+        width_m: 0.6,
+        height_m: 0.6,
+        ..sprayer(0.5)
+    };
+    let v = shipped("mazzetto2013-conventional.toml")
+        .with_tanks(&[cyl])
+        .unwrap();
+    let liquid = 1000.0 * 0.5 * std::f64::consts::PI * 0.09 * 0.6;
+    assert!((v.mass_kg() - 950.0 - liquid).abs() < 1e-9);
+    // Sloshing lowers the side-slope overturn angle against the frozen liquid.
+    let frozen_at = CgSpec {
+        forward_m: 0.5,
+        left_m: 0.0,
+        height_m: 0.5 + 0.3 - 4.0 * 0.3 / (3.0 * std::f64::consts::PI),
+    };
+    let frozen = shipped("mazzetto2013-conventional.toml")
+        .with_added_masses(&[AddedMass {
+            mass_kg: liquid,
+            body: Body::Chassis,
+            at: frozen_at,
+        }])
+        .unwrap();
+    let a = static_overturn(&v.stance_straight(), FRAC_PI_2)
+        .unwrap()
+        .angle_rad;
+    let b = static_overturn(&frozen.stance_straight(), FRAC_PI_2)
+        .unwrap()
+        .angle_rad;
+    assert!(a < b, "{a} vs {b}");
+    // Level ground: the same as frozen, to the quadrature's accuracy.
+    let level = GroundPlane::level().gravity_m_s2();
+    let r = evaluate(&v.stance_straight(), level).unwrap();
+    assert!((r.si_roll - 100.0).abs() < 1e-6);
+    let bad = TankSpec {
+        width_m: 0.5,
+        ..cyl
+    };
+    assert_eq!(
+        shipped("mazzetto2013-conventional.toml")
+            .with_tanks(&[bad])
+            .unwrap_err()
+            .error
+            .field,
+        "width_m"
+    );
+    // From a file.
+    let base = std::fs::read_to_string(
+        crate::common::workspace().join("vehicles/mazzetto2013-conventional.toml"),
+    )
+    .unwrap();
+    let text = format!("{base}\n[[tank]]\nname = \"drum\"\nshape = \"cylinder\"\nforward_m = 0.5\nleft_m = 0\nfloor_m = 0.5\nlength_m = 0.6\ndiameter_m = 0.6\nfill = 0.5\ndensity_kg_m3 = 1000\n");
+    assert_eq!(tipover::file::parse_vehicle(&text).unwrap().vehicle, v);
+    let e = tipover::file::parse_vehicle(&text.replace("\"cylinder\"", "\"sphere\""))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tank[0].shape"), "{e}");
 }
