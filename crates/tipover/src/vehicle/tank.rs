@@ -445,7 +445,9 @@ fn cylinder_cut(l: f64, r: f64, g: DVec3, d0: f64) -> (f64, DVec3) {
     (vol, moment)
 }
 
-/// Centroid of the liquid in a horizontal cylinder (see [`cylinder_cut`]).
+/// Centroid of the liquid in a horizontal cylinder of length `l` and radius
+/// `r` (frame: the centre of the floor line, x along the axis, z up), `fill`
+/// of its volume, under gravity `g` in that frame.
 pub fn cylinder_liquid_centroid(l: f64, r: f64, fill: f64, g: DVec3) -> DVec3 {
     if fill <= 0.0 || fill >= 1.0 || !(g.z < 0.0) {
         // At rest or full the liquid's centroid lies on the axis or below it
