@@ -98,10 +98,7 @@ const KEY_AREA_PX: u32 = 210;
 impl Figure for PhiCurves {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let full = root;
-        let root = root
-            .margin(10, 0, 0, 0)
-            .titled(&self.title, (FONT, text::TITLE))
-            .drawn()?;
+        let root = crate::titled(root, &self.title)?;
         let (w, _) = root.dim_in_pixel();
         let (plot, key_area) = root.split_horizontally(w.saturating_sub(KEY_AREA_PX));
         let phis = self.grid.phis_deg();

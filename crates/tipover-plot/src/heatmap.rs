@@ -165,10 +165,7 @@ const BAR_AREA_PX: u32 = 110;
 impl Figure for Heatmap {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let full = root;
-        let root = root
-            .margin(10, 0, 0, 0)
-            .titled(&self.title, (FONT, text::TITLE))
-            .drawn()?;
+        let root = crate::titled(root, &self.title)?;
         let (w, _) = root.dim_in_pixel();
         let (plot, bar) = root.split_horizontally(w.saturating_sub(BAR_AREA_PX));
         let xs = self.grid.phis_deg();

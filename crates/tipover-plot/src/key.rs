@@ -78,12 +78,42 @@ pub(crate) fn column<DB: DrawingBackend>(
     (x, y): (i32, i32),
 ) -> Result<(), PlotError> {
     let font = style(text::NOTE);
-    for (k, (s, label)) in entries.iter().enumerate() {
-        let row_y = y + k as i32 * ROW_PX;
+    let (width, _) = area.dim_in_pixel();
+    let mut row = 0;
+    for (s, label) in entries {
+        let row_y = y + row * ROW_PX;
         let text_x = if matches!(s, Symbol::None) { x } else { x + 34 };
         symbol(area, *s, (x + 13, row_y + 9))?;
-        area.draw(&Text::new(label.clone(), (text_x, row_y), font.clone()))
-            .drawn()?;
+        // Wrap at spaces so that a long name stays inside the key's area.
+        let room = (width as i32 - text_x - 4).max(1) as u32;
+        let fits = |t: &str| {
+            area.estimate_text_size(t, &font)
+                .map_or(true, |(w, _)| w <= room)
+        };
+        let mut line = String::new();
+        let mut lines = Vec::new();
+        for word in label.split(' ') {
+            let candidate = if line.is_empty() {
+                word.to_string()
+            } else {
+                format!("{line} {word}")
+            };
+            if fits(&candidate) || line.is_empty() {
+                line = candidate;
+            } else {
+                lines.push(std::mem::replace(&mut line, word.to_string()));
+            }
+        }
+        lines.push(line);
+        for (i, l) in lines.into_iter().enumerate() {
+            let ly = y + (row + i as i32) * ROW_PX;
+            area.draw(&Text::new(l, (text_x, ly), font.clone()))
+                .drawn()?;
+            if i > 0 {
+                row += 1;
+            }
+        }
+        row += 1;
     }
     Ok(())
 }

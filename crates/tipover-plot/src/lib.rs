@@ -175,6 +175,16 @@ impl<T, E: std::fmt::Display> Drawn<T> for Result<T, E> {
     }
 }
 
+/// The figure's area below its title, with a small margin above the title.
+pub(crate) fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, PlotError> {
+    root.margin(10, 0, 0, 0)
+        .titled(title, (FONT, text::TITLE))
+        .drawn()
+}
+
 /// Font family name the embedded font is registered under.
 pub(crate) const FONT: &str = "sans-serif";
 

@@ -8,7 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use tipover::overturn::MapMinima;
 
 use crate::key::{self, Symbol};
-use crate::{all_finite, bad, text, Drawn, Figure, PlotError, FONT, SERIES};
+use crate::{all_finite, bad, text, Drawn, Figure, PlotError, SERIES};
 
 /// One vehicle's stability map.
 #[derive(Clone, Debug, PartialEq)]
@@ -113,10 +113,7 @@ const KEY_AREA_PX: u32 = 340;
 
 impl Figure for StabilityMap {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        let root = root
-            .margin(10, 0, 0, 0)
-            .titled(&self.title, (FONT, text::TITLE))
-            .drawn()?;
+        let root = crate::titled(root, &self.title)?;
         let (w, h) = root.dim_in_pixel();
         let (plot, key) = root.split_horizontally(w.saturating_sub(KEY_AREA_PX));
         let (pw, _) = plot.dim_in_pixel();

@@ -128,10 +128,7 @@ const KEY_AREA_PX: u32 = 90;
 impl Figure for TopView {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
         let full = root;
-        let root = root
-            .margin(10, 0, 0, 0)
-            .titled(&self.title, (FONT, text::TITLE))
-            .drawn()?;
+        let root = crate::titled(root, &self.title)?;
         let (w, h) = root.dim_in_pixel();
         let (main, key_area) = root.split_vertically(h.saturating_sub(KEY_AREA_PX));
         let (plot, bar) = main.split_horizontally(w.saturating_sub(BAR_AREA_PX));
