@@ -5,6 +5,7 @@ mod closed_forms;
 mod common;
 mod golden;
 mod pivot;
+mod pivot_phase;
 mod properties;
 mod roll_joint;
 mod tanks;

@@ -1,0 +1,397 @@
+//! Overturn by continuation (SPEC section 10): the tilt (or slope) raised
+//! from level, the equilibrium followed from each step to the next, and the
+//! events found and bracketed: a tyre lifts, the joint reaches its stop,
+//! the vehicle slides, tips (no neighbouring equilibrium), or rolls away.
+//! Between events the vehicle moves as a mechanism; each step starts from
+//! the configuration the last one reached, so a body that fell onto a stop
+//! goes on from there.
+
+use glam::DVec3;
+
+use super::equilibrium::{Equilibrium, EquilibriumError, Solver, State};
+use super::model::{Model, Wheels};
+use crate::ground::Ground;
+use crate::stability::RollPart;
+
+/// What happened.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventKind {
+    /// A tyre (rear left, rear right, front left, front right: 0..4) lifted.
+    Lift(usize),
+    /// The joint reached its stop (-1 or +1: which way).
+    Stop(i8),
+    /// The friction needed exceeded the coefficient given.
+    Slide,
+    /// No neighbouring equilibrium: the vehicle tips over.
+    Tip,
+    /// The vehicle rolls away on its wheels: not an overturn.
+    RollsAway,
+}
+
+impl EventKind {
+    /// Lower-case name, for tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Lift(_) => "lift",
+            EventKind::Stop(_) => "stop",
+            EventKind::Slide => "slide",
+            EventKind::Tip => "tip",
+            EventKind::RollsAway => "rolls-away",
+        }
+    }
+}
+
+/// An event, bracketed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Event {
+    /// What happened.
+    pub kind: EventKind,
+    /// Tilt at which it happened, rad (the last angle before it, to within
+    /// the bracket).
+    pub angle_rad: f64,
+    /// Which tyres carried load just before it (the support in force).
+    pub loaded: [bool; 4],
+    /// Joint angle just before it, rad.
+    pub joint_rad: f64,
+    /// For a tip: the part that goes first.
+    pub part: RollPart,
+}
+
+/// The result of raising the tilt.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Overturn {
+    events: [Option<Event>; MAX_EVENTS],
+    count: usize,
+    /// The tip, if the vehicle tips below [`MAX_TILT_RAD`].
+    pub tip: Option<Event>,
+    /// True when it rolls away instead (no overturn).
+    pub rolls_away: bool,
+}
+
+impl Overturn {
+    /// Events in the order they happened (the tip or roll-away last).
+    pub fn events(&self) -> &[Option<Event>] {
+        &self.events[..self.count]
+    }
+
+    /// Replace the tip (and its entry among the events) by `tip`.
+    pub(crate) fn set_tip(&mut self, tip: Event) {
+        self.tip = Some(tip);
+        for e in self.events[..self.count].iter_mut().flatten() {
+            if e.kind == EventKind::Tip {
+                *e = tip;
+            }
+        }
+    }
+
+    /// The first event of a kind.
+    pub fn first(&self, pred: impl Fn(EventKind) -> bool) -> Option<Event> {
+        self.events()
+            .iter()
+            .flatten()
+            .copied()
+            .find(|e| pred(e.kind))
+    }
+}
+
+/// Why no overturn angle can be given.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum OverturnError {
+    /// A free joint held only by friction: no friction-free answer.
+    #[error("the joint is held by friction alone (braked wheels on both sides of it): there is no friction-free answer; give the wheels that roll, or lock the joint")]
+    HeldByFriction,
+    /// The vehicle found no equilibrium even level.
+    #[error("no equilibrium on level ground: {0}")]
+    Level(EquilibriumError),
+    /// The ground ran out under a tyre, or gravity was not usable.
+    #[error(transparent)]
+    Equilibrium(EquilibriumError),
+}
+
+/// Most events recorded.
+pub const MAX_EVENTS: usize = 12;
+/// Tilt step of the continuation, rad (one degree).
+pub const TILT_STEP_RAD: f64 = core::f64::consts::PI / 180.0;
+/// The tilt is raised to this, rad (89 degrees).
+pub const MAX_TILT_RAD: f64 = 89.0 * core::f64::consts::PI / 180.0;
+/// Bracket of a tip or roll-away, rad (1e-5 degrees).
+pub const TIP_BRACKET_RAD: f64 = 1e-5 * core::f64::consts::PI / 180.0;
+/// Bracket of the other events, rad (0.001 degrees).
+pub const EVENT_BRACKET_RAD: f64 = 1e-3 * core::f64::consts::PI / 180.0;
+
+/// A path of gravities: the effective gravity in the ground's frame for a
+/// tilt, m/s^2.
+pub trait TiltPath {
+    /// Effective gravity at tilt `angle_rad`.
+    fn gravity_m_s2(&self, angle_rad: f64) -> DVec3;
+}
+
+impl<F: Fn(f64) -> DVec3> TiltPath for F {
+    fn gravity_m_s2(&self, angle_rad: f64) -> DVec3 {
+        self(angle_rad)
+    }
+}
+
+/// The friction coefficient the tyres must supply at an equilibrium, under
+/// their tangential conditions: the tangential part of the weight (in the
+/// ground's plane at the vehicle), split along and across the rear body's
+/// heading; the lateral part shared by every loaded tyre in proportion to
+/// its load, the longitudinal part by the tyres that can carry it (braked
+/// ones, and a differential's two wheels equally, so twice the lighter
+/// one's load). It is the demand of that one distribution, so it is at
+/// least the least demand: a sliding angle from it errs on the safe side.
+pub fn friction_demand(model: &Model, eq: &Equilibrium, g: DVec3) -> f64 {
+    let n = DVec3::Z;
+    let w = g * model.mass_kg;
+    let tangential = w - n * w.dot(n);
+    let x = eq.body_rotation[0].x_axis;
+    let x = (x - n * x.dot(n)).normalize();
+    let y = n.cross(x);
+    let (tx, ty) = (tangential.dot(x).abs(), tangential.dot(y).abs());
+    let total: f64 = eq.loads_n.iter().sum();
+    let mut long = 0.0;
+    for axle in 0..2 {
+        let (l, r) = (eq.loads_n[2 * axle], eq.loads_n[2 * axle + 1]);
+        long += match model.tyres[2 * axle].wheels {
+            Wheels::Braked => l + r,
+            Wheels::Differential => 2.0 * l.min(r),
+            Wheels::Rolling => 0.0,
+        };
+    }
+    let mu_y = if total > 0.0 {
+        ty / total
+    } else {
+        f64::INFINITY
+    };
+    let mu_x = if tx <= 1e-12 * w.length() {
+        0.0
+    } else if long > 0.0 {
+        tx / long
+    } else {
+        f64::INFINITY
+    };
+    libm::sqrt(mu_x * mu_x + mu_y * mu_y)
+}
+
+/// A body turned by more than this between two steps has fallen (rad).
+const FALL_RAD: f64 = 0.02;
+/// The vehicle carried this far between two steps (in its lengths) has
+/// fallen or rolled.
+const FALL_TRAVEL: f64 = 0.02;
+
+/// An equilibrium reached by a jump from `from` is not a neighbouring one,
+/// unless a joint's stop caught the fall (a pivoting axle's body rolling
+/// onto its stop): then the vehicle goes on from there.
+fn jumped(
+    r: Result<Equilibrium, EquilibriumError>,
+    from: &Equilibrium,
+    model: &Model,
+) -> Result<Equilibrium, EquilibriumError> {
+    let eq = r?;
+    let angle = |a: glam::DMat3, b: glam::DMat3| {
+        let m = b * a.transpose();
+        libm::acos(((m.x_axis.x + m.y_axis.y + m.z_axis.z - 1.0) / 2.0).clamp(-1.0, 1.0))
+    };
+    let turned = [
+        angle(from.body_rotation[0], eq.body_rotation[0]),
+        angle(from.body_rotation[1], eq.body_rotation[1]),
+    ];
+    let travel =
+        (eq.state.config.position_m - from.state.config.position_m).length() / model.length_m;
+    let caught = eq.at_stop != 0 && from.at_stop == 0;
+    if (turned[0].max(turned[1]) > FALL_RAD || travel > FALL_TRAVEL) && !caught {
+        let rolls_away = turned[0].max(turned[1]) < FALL_RAD && eq.lifted == from.lifted;
+        return Err(EquilibriumError::NoNeighbour {
+            rolls_away,
+            turned_rad: turned,
+        });
+    }
+    Ok(eq)
+}
+
+fn part_of(model: &Model, turned: [f64; 2]) -> RollPart {
+    if model.joint.is_none() || model.bodies[1].mass_kg <= 0.0 {
+        return RollPart::Whole;
+    }
+    if turned[1] > 1.5 * turned[0] {
+        RollPart::Front
+    } else if turned[0] > 1.5 * turned[1] {
+        RollPart::Rear
+    } else {
+        RollPart::Whole
+    }
+}
+
+/// Raise the tilt from level along `path`, following the equilibrium of
+/// `model` on `ground`; with `friction`, report where sliding starts.
+/// `on_step` sees every equilibrium of the steps (tilt, equilibrium).
+pub fn overturn<G: Ground + ?Sized>(
+    model: &Model,
+    ground: &G,
+    path: &impl TiltPath,
+    friction: Option<f64>,
+    mut on_step: impl FnMut(f64, &Equilibrium),
+) -> Result<Overturn, OverturnError> {
+    if super::kinematics::joint_held_by_friction(model) {
+        return Err(OverturnError::HeldByFriction);
+    }
+    let solver = Solver::new(model, ground);
+    let mut state = State::REFERENCE;
+    let level = solver
+        .solve(&mut state, path.gravity_m_s2(0.0))
+        .map_err(OverturnError::Level)?;
+    on_step(0.0, &level);
+    let mut out = Overturn {
+        events: [None; MAX_EVENTS],
+        count: 0,
+        tip: None,
+        rolls_away: false,
+    };
+    let push = |out: &mut Overturn, e: Event| {
+        if out.count < MAX_EVENTS {
+            out.events[out.count] = Some(e);
+            out.count += 1;
+        }
+    };
+    let demand = |eq: &Equilibrium, a: f64| friction_demand(model, eq, path.gravity_m_s2(a));
+    let mut slid = friction.is_some_and(|mu| demand(&level, 0.0) > mu);
+    let (mut lo, mut lo_state, mut lo_eq) = (0.0, state, level);
+    let mut a = TILT_STEP_RAD;
+    while a <= MAX_TILT_RAD + 1e-12 {
+        let mut s = lo_state;
+        match jumped(solver.solve(&mut s, path.gravity_m_s2(a)), &lo_eq, model) {
+            Ok(eq) => {
+                // Events between lo and a, in the order they come.
+                let mut found: [(f64, Option<Event>); 6] = [(f64::INFINITY, None); 6];
+                let mut nf = 0;
+                let bracket = |pred: &dyn Fn(&Equilibrium, f64) -> bool, kind: EventKind| {
+                    let (mut l, mut h) = (lo, a);
+                    let (mut ls, mut leq) = (lo_state, lo_eq);
+                    while h - l > EVENT_BRACKET_RAD {
+                        let mid = 0.5 * (l + h);
+                        let mut st = ls;
+                        match solver.solve(&mut st, path.gravity_m_s2(mid)) {
+                            Ok(e) if !pred(&e, mid) => {
+                                l = mid;
+                                ls = st;
+                                leq = e;
+                            }
+                            _ => h = mid,
+                        }
+                    }
+                    (
+                        l,
+                        Event {
+                            kind,
+                            angle_rad: 0.5 * (l + h),
+                            loaded: leq.lifted.map(|x| !x),
+                            joint_rad: leq.joint_rad,
+                            part: RollPart::Whole,
+                        },
+                    )
+                };
+                for i in 0..4 {
+                    if !lo_eq.lifted[i] && eq.lifted[i] {
+                        let (at, e) =
+                            bracket(&|e: &Equilibrium, _| e.lifted[i], EventKind::Lift(i));
+                        found[nf] = (at, Some(e));
+                        nf += 1;
+                    }
+                }
+                if lo_eq.at_stop == 0 && eq.at_stop != 0 {
+                    let (at, e) = bracket(
+                        &|e: &Equilibrium, _| e.at_stop != 0,
+                        EventKind::Stop(eq.at_stop),
+                    );
+                    found[nf] = (at, Some(e));
+                    nf += 1;
+                }
+                if let Some(mu) = friction {
+                    if !slid && demand(&eq, a) > mu {
+                        slid = true;
+                        let (at, e) = bracket(
+                            &|e: &Equilibrium, ang| demand(e, ang) > mu,
+                            EventKind::Slide,
+                        );
+                        found[nf] = (at, Some(e));
+                        nf += 1;
+                    }
+                }
+                found[..nf].sort_by(|x, y| x.0.total_cmp(&y.0));
+                for (_, e) in found[..nf].iter() {
+                    if let Some(e) = e {
+                        push(&mut out, *e);
+                    }
+                }
+                on_step(a, &eq);
+                lo = a;
+                lo_state = s;
+                lo_eq = eq;
+                a += TILT_STEP_RAD;
+            }
+            Err(EquilibriumError::NoNeighbour { .. }) => {
+                // Bracket the loss of equilibrium, continuing from below.
+                let (mut l, mut h) = (lo, a);
+                let (mut ls, mut leq) = (lo_state, lo_eq);
+                let mut last = (false, [0.0; 2]);
+                while h - l > TIP_BRACKET_RAD {
+                    let mid = 0.5 * (l + h);
+                    let mut st = ls;
+                    match jumped(solver.solve(&mut st, path.gravity_m_s2(mid)), &leq, model) {
+                        Ok(e) => {
+                            l = mid;
+                            ls = st;
+                            leq = e;
+                        }
+                        Err(EquilibriumError::NoNeighbour {
+                            rolls_away,
+                            turned_rad,
+                        }) => {
+                            h = mid;
+                            last = (rolls_away, turned_rad);
+                        }
+                        Err(e) => return Err(OverturnError::Equilibrium(e)),
+                    }
+                }
+                if last == (false, [0.0; 2]) {
+                    // Every bisection solved: the failure at `a` decides.
+                    let mut st = ls;
+                    if let Err(EquilibriumError::NoNeighbour {
+                        rolls_away,
+                        turned_rad,
+                    }) = jumped(solver.solve(&mut st, path.gravity_m_s2(h)), &leq, model)
+                    {
+                        last = (rolls_away, turned_rad);
+                    }
+                }
+                // The part that goes first: from a search well past the tip.
+                let mut st = ls;
+                let far = (l + TILT_STEP_RAD).min(MAX_TILT_RAD);
+                let turned = match solver.solve(&mut st, path.gravity_m_s2(far)) {
+                    Err(EquilibriumError::NoNeighbour { turned_rad, .. }) => turned_rad,
+                    _ => last.1,
+                };
+                let e = Event {
+                    kind: if last.0 {
+                        EventKind::RollsAway
+                    } else {
+                        EventKind::Tip
+                    },
+                    angle_rad: 0.5 * (l + h),
+                    loaded: leq.lifted.map(|x| !x),
+                    joint_rad: leq.joint_rad,
+                    part: part_of(model, turned),
+                };
+                push(&mut out, e);
+                if last.0 {
+                    out.rolls_away = true;
+                } else {
+                    out.tip = Some(e);
+                }
+                return Ok(out);
+            }
+            Err(e) => return Err(OverturnError::Equilibrium(e)),
+        }
+    }
+    Ok(out)
+}

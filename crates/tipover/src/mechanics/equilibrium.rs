@@ -1,0 +1,801 @@
+//! The equilibrium (SPEC section 10): for an effective gravity, the pose of
+//! every body, the joint angle and every contact's load, as a minimum of the
+//! potential energy reached from a previous equilibrium.
+//!
+//! The energy is the weight's (liquid settled perpendicular to the
+//! effective gravity), the tyres' radial springs (each contact segment by
+//! its two ends, half the tyre's stiffness each, compressed along the
+//! wheel's vertical axis, unilateral), the tangential conditions as stiff
+//! springs to where each loaded contact touched (braked: both directions;
+//! rolling: sideways only, the anchor rolling along with the wheel;
+//! differential: sideways, and the two wheels' rolling held equal and
+//! opposite), and the joint's stops. Damped Newton steps in a trust region
+//! find the minimum; a search that runs off (a body turned by more than
+//! [`MAX_EXCURSION_RAD`] or the vehicle carried off by more than
+//! [`MAX_TRAVEL`] of its length) has no neighbouring equilibrium.
+
+use glam::{DMat3, DVec3};
+
+use super::linalg::{cholesky_solve, dot, eigen_sym, Mat7, Vec7, N};
+use super::model::{Model, Wheels};
+use crate::ground::Ground;
+
+/// The pose of the vehicle: the rear body's rotation and translation (a
+/// model-frame point p is at `rotation * p + position_m`) and the joint angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config {
+    /// Translation, m.
+    pub position_m: DVec3,
+    /// Rotation of the rear body.
+    pub rotation: DMat3,
+    /// Joint angle, rad (positive turning the front body about the joint
+    /// axis anticlockwise, seen from behind along it).
+    pub joint_rad: f64,
+}
+
+impl Config {
+    /// The reference configuration.
+    pub const REFERENCE: Config = Config {
+        position_m: DVec3::ZERO,
+        rotation: DMat3::IDENTITY,
+        joint_rad: 0.0,
+    };
+}
+
+/// Where each tyre touched the ground: the anchors of its tangential
+/// spring. A tyre grips at its centre of pressure (the point of its contact
+/// segment where its load acts), so a braked tyre is a fixed point about
+/// which the vehicle can turn, and a tyre rolling onto its edge turns about
+/// that edge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Anchors {
+    /// Where the tyre's two segment ends were on the ground when it touched
+    /// (moved along with the wheel's rolling since).
+    tyres: [Option<[DVec3; 2]>; 4],
+    /// Where along the segment its load acts (0 at end 0, 1 at end 1), from
+    /// the last step.
+    cop: [f64; 4],
+}
+
+impl Anchors {
+    const NONE: Anchors = Anchors {
+        tyres: [None; 4],
+        cop: [0.5; 4],
+    };
+}
+
+/// A configuration with its contact history: what continuation carries
+/// from one step to the next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    /// The pose.
+    pub config: Config,
+    pub(crate) anchors: Anchors,
+}
+
+impl State {
+    /// The reference configuration, nothing touched yet.
+    pub const REFERENCE: State = State {
+        config: Config::REFERENCE,
+        anchors: Anchors::NONE,
+    };
+}
+
+/// An equilibrium.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Equilibrium {
+    /// The state reached (pose and contact history).
+    pub state: State,
+    /// Normal load on each tyre (along the ground's normal), N: rear left,
+    /// rear right, front left, front right.
+    pub loads_n: [f64; 4],
+    /// The same per contact-segment end.
+    pub end_loads_n: [[f64; 2]; 4],
+    /// Tangential force of the ground on each tyre, N (world frame).
+    pub tangential_n: [DVec3; 4],
+    /// Spring compression per end, m.
+    pub compression_m: [[f64; 2]; 4],
+    /// Which tyres carry no load.
+    pub lifted: [bool; 4],
+    /// Joint angle, rad (0 without a joint).
+    pub joint_rad: f64,
+    /// -1 or +1 when the joint rests on its stop that way, else 0.
+    pub at_stop: i8,
+    /// System centre of gravity (liquid settled), world, m.
+    pub cg_m: DVec3,
+    /// Each body's centre of gravity (liquid settled), world, m.
+    pub body_cg_m: [DVec3; 2],
+    /// Each body's rotation.
+    pub body_rotation: [DMat3; 2],
+    /// Newton iterations taken.
+    pub iterations: usize,
+}
+
+impl Equilibrium {
+    /// World position of a model-frame point of body `body`.
+    pub fn point_m(&self, model: &Model, body: usize, p: DVec3) -> DVec3 {
+        world(model, &self.state.config, body, p)
+    }
+
+    /// Where tyre `i`'s contact end `e` is, world, m.
+    pub fn end_m(&self, model: &Model, i: usize, e: usize) -> DVec3 {
+        let t = &model.tyres[i];
+        world(model, &self.state.config, t.body, t.ends_m[e])
+    }
+}
+
+/// Why no equilibrium was found.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum EquilibriumError {
+    /// The effective gravity is not finite or does not press into the ground.
+    #[error("the effective gravity must be finite and press the vehicle onto the ground")]
+    Gravity,
+    /// A contact left the ground's extent (off a height field).
+    #[error("a tyre is off the ground's extent (outside the height field)")]
+    OffGround,
+    /// No equilibrium near the start: the vehicle tips over (tyres lifting,
+    /// bodies turning) or rolls away (carried off with its tyres loaded).
+    #[error("no equilibrium near the start: the vehicle {}", if *.rolls_away { "rolls away" } else { "tips over" })]
+    NoNeighbour {
+        /// True when it is carried off on loaded tyres rather than tipping.
+        rolls_away: bool,
+        /// How far each body turned from the start before the search stopped, rad.
+        turned_rad: [f64; 2],
+    },
+}
+
+/// A body turned this far from the start has left the equilibrium it
+/// started near, rad (a fall onto a stop turns less).
+pub const MAX_EXCURSION_RAD: f64 = 0.6;
+/// The vehicle carried this far (in its own lengths) has rolled away.
+pub const MAX_TRAVEL: f64 = 1.0;
+/// Newton iterations before the search gives up.
+const MAX_ITERATIONS: usize = 600;
+/// Trust region: the largest step, in vehicle lengths (rotation: rad).
+const TRUST: f64 = 0.01;
+/// Converged when every generalised force is below this fraction of the
+/// weight (moments over the vehicle's length).
+const FORCE_TOL: f64 = 1e-7;
+/// Curvature below this fraction of the stiffest is taken as flat in the
+/// saddle-free step.
+const SADDLE_FLOOR: f64 = 1e-6;
+/// Finite-difference step of the Hessian, in vehicle lengths.
+const FD_STEP: f64 = 1e-9;
+/// Width of the smooth onset of a contact's radial spring, as a fraction of
+/// its compression under an eighth of the weight; an anchored contact end
+/// lifted by less than this still grips (rounding in a Newton step does not
+/// let a loaded contact slip).
+const RAMP: f64 = 0.1;
+
+/// The equilibrium solver for a model on a ground.
+#[derive(Debug)]
+pub struct Solver<'a, G: ?Sized> {
+    pub(crate) model: &'a Model,
+    pub(crate) ground: &'a G,
+    /// Tangential penalty stiffness, N/m.
+    k_t: f64,
+    /// Stop stiffness, N m / rad.
+    k_stop: f64,
+    ramp_m: [f64; 4],
+}
+
+pub(crate) fn rot_axis(axis: DVec3, angle: f64) -> DMat3 {
+    DMat3::from_axis_angle(axis, angle)
+}
+
+/// Rotation of body `b`.
+pub(crate) fn body_rotation(model: &Model, c: &Config, b: usize) -> DMat3 {
+    match (b, &model.joint) {
+        (1, Some(j)) => c.rotation * rot_axis(j.axis, c.joint_rad),
+        _ => c.rotation,
+    }
+}
+
+/// World position of a model-frame point on body `b`.
+pub(crate) fn world(model: &Model, c: &Config, b: usize, p: DVec3) -> DVec3 {
+    match (b, &model.joint) {
+        (1, Some(j)) => {
+            let local = j.point_m + rot_axis(j.axis, c.joint_rad) * (p - j.point_m);
+            c.rotation * local + c.position_m
+        }
+        _ => c.rotation * p + c.position_m,
+    }
+}
+
+/// Accumulates energy and generalised force (minus the gradient).
+struct Acc {
+    e: f64,
+    q: Vec7,
+    t: DVec3,
+    joint_w: Option<(DVec3, DVec3)>,
+}
+
+impl Acc {
+    #[inline]
+    fn force(&mut self, body: usize, p: DVec3, f: DVec3) {
+        self.q[0] += f.x;
+        self.q[1] += f.y;
+        self.q[2] += f.z;
+        let m = (p - self.t).cross(f);
+        self.q[3] += m.x;
+        self.q[4] += m.y;
+        self.q[5] += m.z;
+        if body == 1 {
+            if let Some((jw, aw)) = self.joint_w {
+                self.q[6] += aw.cross(p - jw).dot(f);
+            }
+        }
+    }
+}
+
+/// The radial spring's energy and force at compression `s` > 0: linear
+/// (k s) beyond `delta`, taking hold smoothly below it (energy k s^3 / (6
+/// delta)) so that the energy has continuous second derivatives where a
+/// contact touches; the offset this leaves is delta / 2, a hundredth of the
+/// compression under an eighth of the weight.
+#[inline]
+fn contact_law(k: f64, s: f64, delta: f64) -> (f64, f64) {
+    if s < delta {
+        (k * s * s * s / (6.0 * delta), k * s * s / (2.0 * delta))
+    } else {
+        (
+            0.5 * k * s * s - 0.5 * k * delta * s + k * delta * delta / 6.0,
+            k * s - 0.5 * k * delta,
+        )
+    }
+}
+
+fn tangent(v: DVec3, n: DVec3) -> DVec3 {
+    let t = v - n * v.dot(n);
+    let l = t.length();
+    if l > 0.0 {
+        t / l
+    } else {
+        t
+    }
+}
+
+/// What one evaluation gives besides energy and force.
+#[derive(Clone, Copy, Default)]
+struct Detail {
+    end_loads_n: [[f64; 2]; 4],
+    compression_m: [[f64; 2]; 4],
+    tangential_n: [DVec3; 4],
+    body_cg_m: [DVec3; 2],
+}
+
+impl<'a, G: Ground + ?Sized> Solver<'a, G> {
+    /// A solver for `model` on `ground`.
+    pub fn new(model: &'a Model, ground: &'a G) -> Self {
+        let w = model.mass_kg * crate::STANDARD_GRAVITY_M_S2;
+        let l = model.length_m;
+        let k_t = w / (super::model::RIGID_DEFLECTION * l);
+        let ramp_m =
+            core::array::from_fn(|i| RAMP * (w / 8.0) / (model.tyres[i].stiffness_n_m / 2.0));
+        Self {
+            model,
+            ground,
+            k_t,
+            k_stop: w * l / super::model::RIGID_DEFLECTION,
+            ramp_m,
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        self.model
+    }
+
+    fn scale(&self) -> f64 {
+        self.model.length_m
+    }
+
+    /// The configuration moved by the scaled step `d`.
+    fn apply(&self, c: &Config, d: &Vec7) -> Config {
+        let l = self.scale();
+        let rv = DVec3::new(d[3], d[4], d[5]) / l;
+        let angle = rv.length();
+        let r = if angle > 0.0 {
+            DMat3::from_axis_angle(rv / angle, angle) * c.rotation
+        } else {
+            c.rotation
+        };
+        Config {
+            position_m: c.position_m + DVec3::new(d[0], d[1], d[2]),
+            rotation: r,
+            joint_rad: c.joint_rad
+                + if self.model.joint.is_some() {
+                    d[6] / l
+                } else {
+                    0.0
+                },
+        }
+    }
+
+    /// Energy, generalised force and the contact details at `state`.
+    fn eval(&self, state: &State, g: DVec3) -> Result<(f64, Vec7, Detail), EquilibriumError> {
+        let m = self.model;
+        let c = &state.config;
+        let joint_w = m.joint.map(|j| {
+            let jw = c.rotation * j.point_m + c.position_m;
+            (jw, c.rotation * j.axis)
+        });
+        let mut acc = Acc {
+            e: 0.0,
+            q: [0.0; N],
+            t: c.position_m,
+            joint_w,
+        };
+        let mut detail = Detail::default();
+        let nb = if m.joint.is_some() { 2 } else { 1 };
+        let mut rots = [c.rotation; 2];
+        for b in 0..nb {
+            rots[b] = body_rotation(m, c, b);
+            let body = &m.bodies[b];
+            let mut mass = body.mass_kg;
+            let mut moment = DVec3::ZERO;
+            if body.mass_kg > 0.0 {
+                let p = world(m, c, b, body.cg_m);
+                acc.e -= body.mass_kg * g.dot(p);
+                acc.force(b, p, g * body.mass_kg);
+                moment += p * body.mass_kg;
+            }
+            let g_body = rots[b].transpose() * g;
+            for t in body.tanks.iter().flatten() {
+                if t.liquid_kg <= 0.0 {
+                    continue;
+                }
+                let p = world(m, c, b, t.liquid_cg_m(g_body));
+                acc.e -= t.liquid_kg * g.dot(p);
+                acc.force(b, p, g * t.liquid_kg);
+                mass += t.liquid_kg;
+                moment += p * t.liquid_kg;
+            }
+            detail.body_cg_m[b] = if mass > 0.0 {
+                moment / mass
+            } else {
+                world(m, c, b, body.cg_m)
+            };
+        }
+        // Tyres.
+        let mut touching = [false; 4];
+        for (i, tyre) in m.tyres.iter().enumerate() {
+            let b = tyre.body;
+            let zb = rots[b].z_axis;
+            let k_end = tyre.stiffness_n_m / 2.0;
+            let lat_w = rots[b] * tyre.lateral;
+            for e in 0..2 {
+                let p = world(m, c, b, tyre.ends_m[e]);
+                let xy = p.truncate();
+                let (Some(h), Some(n)) = (self.ground.height_m(xy), self.ground.normal(xy)) else {
+                    return Err(EquilibriumError::OffGround);
+                };
+                let cz = n.dot(zb).max(0.1);
+                let d = n.z * (h - p.z);
+                let s = d / cz + m.preload_m[i][e];
+                detail.compression_m[i][e] = s;
+                if s > 0.0 {
+                    let (energy, spring) = contact_law(k_end, s, self.ramp_m[i]);
+                    acc.e += energy;
+                    let fmag = spring / cz;
+                    acc.force(b, p, n * fmag);
+                    // The spring's axis turns with the body.
+                    let extra = spring * d / (cz * cz);
+                    let mt = zb.cross(n) * extra;
+                    acc.q[3] += mt.x;
+                    acc.q[4] += mt.y;
+                    acc.q[5] += mt.z;
+                    if b == 1 {
+                        if let Some((_, aw)) = joint_w {
+                            acc.q[6] += n.dot(aw.cross(zb)) * extra;
+                        }
+                    }
+                    detail.end_loads_n[i][e] = fmag;
+                }
+            }
+            let Some([a0, a1]) = state.anchors.tyres[i] else {
+                continue;
+            };
+            touching[i] = true;
+            let lam = state.anchors.cop[i];
+            let p0 = world(m, c, b, tyre.ends_m[0]);
+            let p1 = world(m, c, b, tyre.ends_m[1]);
+            let pc = p0 * (1.0 - lam) + p1 * lam;
+            let n = self.ground.normal(pc.truncate()).unwrap_or(DVec3::Z);
+            let u = pc - (a0 * (1.0 - lam) + a1 * lam);
+            let (energy, f) = match tyre.wheels {
+                Wheels::Braked => {
+                    let ut = u - n * u.dot(n);
+                    (0.5 * self.k_t * ut.length_squared(), -ut * self.k_t)
+                }
+                Wheels::Rolling | Wheels::Differential => {
+                    let l = tangent(lat_w, n);
+                    let el = u.dot(l);
+                    (0.5 * self.k_t * el * el, -l * (self.k_t * el))
+                }
+            };
+            acc.e += energy;
+            acc.force(b, p0, f * (1.0 - lam));
+            acc.force(b, p1, f * lam);
+            detail.tangential_n[i] += f;
+        }
+        // Differentials: the two wheels' rolling equal and opposite.
+        for axle in 0..2 {
+            let (li, ri) = (2 * axle, 2 * axle + 1);
+            if m.tyres[li].wheels != Wheels::Differential {
+                continue;
+            }
+            let (Some(al), Some(ar)) = (state.anchors.tyres[li], state.anchors.tyres[ri]) else {
+                continue;
+            };
+            let mut sigma = 0.0;
+            let mut dirs = [DVec3::ZERO; 2];
+            let mut ends = [[DVec3::ZERO; 2]; 2];
+            for (k, (i, a)) in [(li, al), (ri, ar)].into_iter().enumerate() {
+                let t = &m.tyres[i];
+                let lam = state.anchors.cop[i];
+                let p0 = world(m, c, t.body, t.ends_m[0]);
+                let p1 = world(m, c, t.body, t.ends_m[1]);
+                let pc = p0 * (1.0 - lam) + p1 * lam;
+                let n = self.ground.normal(pc.truncate()).unwrap_or(DVec3::Z);
+                let f = tangent(rots[t.body] * t.forward, n);
+                sigma += (pc - (a[0] * (1.0 - lam) + a[1] * lam)).dot(f);
+                dirs[k] = f;
+                ends[k] = [p0, p1];
+            }
+            acc.e += 0.5 * self.k_t * sigma * sigma;
+            for (k, i) in [li, ri].into_iter().enumerate() {
+                let t = &m.tyres[i];
+                let lam = state.anchors.cop[i];
+                let f = -dirs[k] * (self.k_t * sigma);
+                acc.force(t.body, ends[k][0], f * (1.0 - lam));
+                acc.force(t.body, ends[k][1], f * lam);
+                detail.tangential_n[i] += f;
+            }
+        }
+        // Stops.
+        if let Some(j) = &m.joint {
+            if let Some(stop) = j.stop_rad {
+                let over = c.joint_rad.abs() - stop;
+                if over > 0.0 {
+                    acc.e += 0.5 * self.k_stop * over * over;
+                    acc.q[6] -= self.k_stop * over * c.joint_rad.signum();
+                }
+            }
+        }
+        Ok((acc.e, acc.q, detail))
+    }
+
+    /// Scaled gradient (minus the generalised force, rotations per length).
+    fn scaled_gradient(&self, q: &Vec7) -> Vec7 {
+        let l = self.scale();
+        let mut gr = [0.0; N];
+        for i in 0..N {
+            gr[i] = -q[i] * if i < 3 { 1.0 } else { 1.0 / l };
+        }
+        if self.model.joint.is_none() {
+            gr[6] = 0.0;
+        }
+        gr
+    }
+
+    /// Touching contacts get anchors where they are; lifted ones lose them;
+    /// rolling anchors roll along with their wheel (the rolling condition is
+    /// on velocities, so it is integrated step by step).
+    fn update_anchors(&self, state: &mut State) {
+        let m = self.model;
+        let c = state.config;
+        // Each tyre's centre of pressure moved along since its anchors were
+        // set, and the wheel's rolling direction there.
+        let mut rolled = [(0.0f64, DVec3::ZERO); 4];
+        for (i, tyre) in m.tyres.iter().enumerate() {
+            let rot = body_rotation(m, &c, tyre.body);
+            let zb = rot.z_axis;
+            let mut comp = [f64::NEG_INFINITY; 2];
+            let mut ground = [DVec3::ZERO; 2];
+            let mut pts = [DVec3::ZERO; 2];
+            for e in 0..2 {
+                let p = world(m, &c, tyre.body, tyre.ends_m[e]);
+                let xy = p.truncate();
+                pts[e] = p;
+                if let (Some(h), Some(n)) = (self.ground.height_m(xy), self.ground.normal(xy)) {
+                    comp[e] = n.z * (h - p.z) / n.dot(zb).max(0.1) + m.preload_m[i][e];
+                    ground[e] = DVec3::new(xy.x, xy.y, h);
+                }
+            }
+            if comp[0] <= -self.ramp_m[i] && comp[1] <= -self.ramp_m[i] {
+                state.anchors.tyres[i] = None;
+                continue;
+            }
+            let (w0, w1) = (comp[0].max(0.0), comp[1].max(0.0));
+            if w0 + w1 > 0.0 {
+                state.anchors.cop[i] = w1 / (w0 + w1);
+            }
+            let lam = state.anchors.cop[i];
+            let a = state.anchors.tyres[i].get_or_insert(ground);
+            let pc = pts[0] * (1.0 - lam) + pts[1] * lam;
+            let n = self.ground.normal(pc.truncate()).unwrap_or(DVec3::Z);
+            let f = tangent(rot * tyre.forward, n);
+            let along = (pc - (a[0] * (1.0 - lam) + a[1] * lam)).dot(f);
+            rolled[i] = (along, f);
+            if tyre.wheels == Wheels::Rolling {
+                a[0] += f * along;
+                a[1] += f * along;
+            }
+        }
+        for axle in 0..2 {
+            let (li, ri) = (2 * axle, 2 * axle + 1);
+            if m.tyres[li].wheels != Wheels::Differential {
+                continue;
+            }
+            match (
+                state.anchors.tyres[li].is_some(),
+                state.anchors.tyres[ri].is_some(),
+            ) {
+                (true, true) => {
+                    // Equal and opposite rolling is free; the common part is held.
+                    let half = 0.5 * (rolled[li].0 - rolled[ri].0);
+                    for (i, shift) in [(li, half), (ri, -half)] {
+                        if let Some(a) = state.anchors.tyres[i].as_mut() {
+                            a[0] += rolled[i].1 * shift;
+                            a[1] += rolled[i].1 * shift;
+                        }
+                    }
+                }
+                _ => {
+                    // One wheel off the ground spins freely: the other rolls.
+                    for i in [li, ri] {
+                        if let Some(a) = state.anchors.tyres[i].as_mut() {
+                            a[0] += rolled[i].1 * rolled[i].0;
+                            a[1] += rolled[i].1 * rolled[i].0;
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Settle on the ground under `g` from the reference configuration.
+    pub fn settle(&self, g: DVec3) -> Result<Equilibrium, EquilibriumError> {
+        let mut s = State::REFERENCE;
+        self.solve(&mut s, g)
+    }
+
+    /// The equilibrium under `g` (ground frame, m/s^2) reached from `state`,
+    /// which is updated to it. On failure `state` is left where the search
+    /// stopped.
+    pub fn solve(&self, state: &mut State, g: DVec3) -> Result<Equilibrium, EquilibriumError> {
+        if !(g.is_finite() && g.z < 0.0) {
+            return Err(EquilibriumError::Gravity);
+        }
+        let m = self.model;
+        let n = m.dof();
+        let l = self.scale();
+        let w = m.mass_kg * g.length();
+        let tol = FORCE_TOL * w;
+        let start = state.config;
+        for iter in 0..MAX_ITERATIONS {
+            self.update_anchors(state);
+            let (e, q, detail) = self.eval(state, g)?;
+            let grad = self.scaled_gradient(&q);
+            let gmax = grad.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            if gmax < tol {
+                return Ok(self.finish(state, &detail, iter));
+            }
+            // Hessian by forward differences of the gradient.
+            let mut h: Mat7 = [[0.0; N]; N];
+            let eps = FD_STEP * l;
+            for j in 0..n {
+                let mut d = [0.0; N];
+                d[j] = eps;
+                let probe = State {
+                    config: self.apply(&state.config, &d),
+                    ..*state
+                };
+                let (_, qj, _) = self.eval(&probe, g)?;
+                let gj = self.scaled_gradient(&qj);
+                for i in 0..n {
+                    h[i][j] = (gj[i] - grad[i]) / eps;
+                }
+            }
+            for i in 0..n {
+                for j in 0..i {
+                    let s = 0.5 * (h[i][j] + h[j][i]);
+                    h[i][j] = s;
+                    h[j][i] = s;
+                }
+            }
+            let mut rhs = [0.0; N];
+            for i in 0..n {
+                rhs[i] = -grad[i];
+            }
+            // Newton where the energy is convex; otherwise the saddle-free
+            // step (each eigen-direction scaled by its curvature's size), so
+            // that a body falling along a direction of negative or no
+            // curvature keeps moving at the trust region's pace.
+            let mut step = match cholesky_solve(&h, &rhs, n) {
+                Some(s) => s,
+                None => {
+                    let (vals, vecs) = eigen_sym(&h, n);
+                    let top = vals[..n].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    // Curvatures below this are flat: the weight's own
+                    // curvature (a rotation under it) is about w l, the
+                    // contacts' a million times more.
+                    let floor = SADDLE_FLOOR * top.max(w / l);
+                    let mut s = [0.0; N];
+                    let mut lowest = (f64::INFINITY, 0);
+                    for k in 0..n {
+                        let c = dot(&rhs, &vecs[k]) / vals[k].abs().max(floor);
+                        for (x, v) in s.iter_mut().zip(vecs[k]) {
+                            *x += c * v;
+                        }
+                        if vals[k] < lowest.0 {
+                            lowest = (vals[k], k);
+                        }
+                    }
+                    // Down a direction of negative curvature at full pace.
+                    if lowest.0 < -floor {
+                        let v = vecs[lowest.1];
+                        let sign = if dot(&rhs, &v) >= 0.0 { 1.0 } else { -1.0 };
+                        for (x, vk) in s.iter_mut().zip(v) {
+                            *x += sign * TRUST * l * vk;
+                        }
+                    }
+                    s
+                }
+            };
+            let norm = libm::sqrt(dot(&step, &step));
+            let limit = TRUST * l;
+            if norm > limit {
+                for x in step.iter_mut() {
+                    *x *= limit / norm;
+                }
+            }
+            let mut accepted = self.line_search(state, g, e, &grad, step, w * l);
+            if !accepted {
+                // Steepest descent at the trust region's pace.
+                let gn = libm::sqrt(dot(&grad, &grad));
+                let mut sd = [0.0; N];
+                for i in 0..n {
+                    sd[i] = -grad[i] * (TRUST * l / gn);
+                }
+                accepted = self.line_search(state, g, e, &grad, sd, w * l);
+            }
+            if !accepted {
+                if gmax < 1e3 * tol {
+                    // Rounding is all that is left.
+                    return Ok(self.finish(state, &detail, iter));
+                }
+                let turned = self.turned(&start, &state.config);
+                return Err(self.ran_off(state, g, turned));
+            }
+            let turned = self.turned(&start, &state.config);
+            let travel = (state.config.position_m - start.position_m).length() / l;
+            if turned[0] > MAX_EXCURSION_RAD || turned[1] > MAX_EXCURSION_RAD || travel > MAX_TRAVEL
+            {
+                return Err(self.ran_off(state, g, turned));
+            }
+        }
+        let turned = self.turned(&start, &state.config);
+        Err(self.ran_off(state, g, turned))
+    }
+
+    /// Backtracking along `step` from `state` (energy `e`, gradient `grad`);
+    /// moves `state` and returns true on a sufficient decrease.
+    fn line_search(
+        &self,
+        state: &mut State,
+        g: DVec3,
+        e: f64,
+        grad: &Vec7,
+        mut step: Vec7,
+        scale_j: f64,
+    ) -> bool {
+        for _ in 0..30 {
+            let trial = State {
+                config: self.apply(&state.config, &step),
+                ..*state
+            };
+            let Ok((e2, _, _)) = self.eval(&trial, g) else {
+                return false;
+            };
+            let predicted = dot(grad, &step);
+            let slack = 1e-13 * (e.abs() + scale_j);
+            if e2 <= e + 1e-4 * predicted + slack {
+                state.config = trial.config;
+                return true;
+            }
+            for x in step.iter_mut() {
+                *x *= 0.5;
+            }
+        }
+        false
+    }
+
+    fn turned(&self, a: &Config, b: &Config) -> [f64; 2] {
+        let angle = |ra: DMat3, rb: DMat3| {
+            let r = rb * ra.transpose();
+            let c = ((r.x_axis.x + r.y_axis.y + r.z_axis.z - 1.0) / 2.0).clamp(-1.0, 1.0);
+            libm::acos(c)
+        };
+        let m = self.model;
+        [
+            angle(a.rotation, b.rotation),
+            angle(body_rotation(m, a, 1), body_rotation(m, b, 1)),
+        ]
+    }
+
+    fn ran_off(&self, state: &State, g: DVec3, turned_rad: [f64; 2]) -> EquilibriumError {
+        let lifted = self
+            .eval(state, g)
+            .map(|(_, _, d)| d.end_loads_n.iter().any(|l| l[0] <= 0.0 && l[1] <= 0.0))
+            .unwrap_or(true);
+        let rolls_away = !lifted && turned_rad[0].max(turned_rad[1]) < 0.5 * MAX_EXCURSION_RAD;
+        EquilibriumError::NoNeighbour {
+            rolls_away,
+            turned_rad,
+        }
+    }
+
+    fn finish(&self, state: &State, d: &Detail, iterations: usize) -> Equilibrium {
+        let m = self.model;
+        let c = state.config;
+        let loads_n = core::array::from_fn(|i| d.end_loads_n[i][0] + d.end_loads_n[i][1]);
+        let lifted =
+            core::array::from_fn(|i| d.end_loads_n[i][0] <= 0.0 && d.end_loads_n[i][1] <= 0.0);
+        let (joint_rad, at_stop) = match &m.joint {
+            Some(j) => {
+                let q = c.joint_rad;
+                let stop = j.stop_rad.filter(|s| q.abs() >= s - 1e-9).map_or(0, |_| {
+                    if q > 0.0 {
+                        1
+                    } else {
+                        -1
+                    }
+                });
+                (q, stop)
+            }
+            None => (0.0, 0),
+        };
+        let mut mass = 0.0;
+        let mut moment = DVec3::ZERO;
+        for (b, body) in m.bodies().iter().enumerate() {
+            let bm = body.total_mass_kg();
+            mass += bm;
+            moment += d.body_cg_m[b] * bm;
+        }
+        Equilibrium {
+            state: *state,
+            loads_n,
+            end_loads_n: d.end_loads_n,
+            tangential_n: d.tangential_n,
+            compression_m: d.compression_m,
+            lifted,
+            joint_rad,
+            at_stop,
+            cg_m: moment / mass,
+            body_cg_m: d.body_cg_m,
+            body_rotation: [body_rotation(m, &c, 0), body_rotation(m, &c, 1)],
+            iterations,
+        }
+    }
+
+    /// Energy at `state` under `g` (for tests that perturb an equilibrium).
+    pub fn energy_j(&self, state: &State, g: DVec3) -> Option<f64> {
+        self.eval(state, g).ok().map(|(e, _, _)| e)
+    }
+
+    /// The state moved by a generalised displacement (translation m,
+    /// rotation vector rad, joint rad), for tests that perturb an equilibrium.
+    pub fn perturbed(&self, state: &State, dx: [f64; 7]) -> State {
+        let l = self.scale();
+        let mut d = dx;
+        for x in d.iter_mut().skip(3) {
+            *x *= l;
+        }
+        State {
+            config: self.apply(&state.config, &d),
+            ..*state
+        }
+    }
+}

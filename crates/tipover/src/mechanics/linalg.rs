@@ -1,0 +1,187 @@
+//! Small dense linear algebra on fixed arrays (no allocation): the 7 x 7
+//! systems of the equilibrium and the rank and null spaces of the
+//! constraint rows.
+
+/// Generalised coordinates: translation (3), rotation (3), joint angle (1).
+pub(crate) const N: usize = 7;
+
+pub(crate) type Vec7 = [f64; N];
+pub(crate) type Mat7 = [[f64; N]; N];
+
+/// Solve `a x = b` for symmetric positive definite `a` (Cholesky) over the
+/// first `n` coordinates; `None` if `a` is not positive definite.
+pub(crate) fn cholesky_solve(a: &Mat7, b: &Vec7, n: usize) -> Option<Vec7> {
+    let mut l = [[0.0; N]; N];
+    for i in 0..n {
+        for j in 0..=i {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            if i == j {
+                if !(s > 0.0) {
+                    return None;
+                }
+                l[i][i] = libm::sqrt(s);
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    let mut y = [0.0; N];
+    for i in 0..n {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= l[i][k] * y[k];
+        }
+        y[i] = s / l[i][i];
+    }
+    let mut x = [0.0; N];
+    for i in (0..n).rev() {
+        let mut s = y[i];
+        for k in i + 1..n {
+            s -= l[k][i] * x[k];
+        }
+        x[i] = s / l[i][i];
+    }
+    Some(x)
+}
+
+/// Eigen-decomposition of the symmetric `g` over the first `n`
+/// coordinates by Jacobi rotations: eigenvalues and eigenvectors (the
+/// vectors are the rows of the second result).
+pub(crate) fn eigen_sym(g: &Mat7, n: usize) -> (Vec7, [Vec7; N]) {
+    let mut a = *g;
+    let mut v = [[0.0; N]; N];
+    for (i, row) in v.iter_mut().enumerate().take(n) {
+        row[i] = 1.0;
+    }
+    for _sweep in 0..30 {
+        let mut off = 0.0;
+        for i in 0..n {
+            for j in i + 1..n {
+                off += a[i][j] * a[i][j];
+            }
+        }
+        let scale: f64 = (0..n).map(|i| a[i][i].abs()).sum::<f64>() + 1e-300;
+        if off < 1e-30 * scale * scale {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                if a[p][q].abs() < 1e-300 {
+                    continue;
+                }
+                let theta = (a[q][q] - a[p][p]) / (2.0 * a[p][q]);
+                let t = theta.signum() / (theta.abs() + libm::sqrt(theta * theta + 1.0));
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / libm::sqrt(t * t + 1.0);
+                let s = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (a[k][p], a[k][q]);
+                    a[k][p] = c * akp - s * akq;
+                    a[k][q] = s * akp + c * akq;
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (a[p][k], a[q][k]);
+                    a[p][k] = c * apk - s * aqk;
+                    a[q][k] = s * apk + c * aqk;
+                }
+                for row in v.iter_mut().take(n) {
+                    let (vp, vq) = (row[p], row[q]);
+                    row[p] = c * vp - s * vq;
+                    row[q] = s * vp + c * vq;
+                }
+            }
+        }
+    }
+    let mut vals = [0.0; N];
+    let mut vecs = [[0.0; N]; N];
+    for j in 0..n {
+        vals[j] = a[j][j];
+        for i in 0..n {
+            vecs[j][i] = v[i][j];
+        }
+    }
+    (vals, vecs)
+}
+
+/// Null space of the symmetric positive semi-definite `g` (a Gram matrix
+/// A^T A of constraint rows) over the first `n` coordinates: eigenvectors
+/// whose eigenvalue is below `tol` times the largest. Returns the basis
+/// (orthonormal) and its size.
+pub(crate) fn null_space(g: &Mat7, n: usize, tol: f64) -> ([Vec7; N], usize) {
+    let (vals, vecs) = eigen_sym(g, n);
+    let largest = vals[..n].iter().copied().fold(0.0, f64::max);
+    let mut basis = [[0.0; N]; N];
+    let mut count = 0;
+    for j in 0..n {
+        if vals[j] <= tol * largest.max(1e-300) {
+            basis[count] = vecs[j];
+            count += 1;
+        }
+    }
+    (basis, count)
+}
+
+/// Rank of the Gram matrix `g` over `n` coordinates (eigenvalues above
+/// `tol` times the largest).
+pub(crate) fn rank(g: &Mat7, n: usize, tol: f64) -> usize {
+    n - null_space(g, n, tol).1
+}
+
+pub(crate) fn dot(a: &Vec7, b: &Vec7) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// Add the outer product `w r r^T` to `g`.
+pub(crate) fn add_outer(g: &mut Mat7, r: &Vec7, w: f64) {
+    for i in 0..N {
+        if r[i] == 0.0 {
+            continue;
+        }
+        for j in 0..N {
+            g[i][j] += w * r[i] * r[j];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cholesky_solves_a_spd_system() {
+        let mut a = [[0.0; N]; N];
+        for i in 0..N {
+            a[i][i] = 2.0 + i as f64;
+            if i + 1 < N {
+                a[i][i + 1] = 0.5;
+                a[i + 1][i] = 0.5;
+            }
+        }
+        let b = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
+        let x = cholesky_solve(&a, &b, N).unwrap();
+        for i in 0..N {
+            let r: f64 = (0..N).map(|j| a[i][j] * x[j]).sum();
+            assert!((r - b[i]).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn null_space_of_two_rows_in_three_dimensions_is_their_cross_product() {
+        let mut g = [[0.0; N]; N];
+        add_outer(&mut g, &[1.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0], 1.0);
+        add_outer(&mut g, &[0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0], 1.0);
+        let (basis, count) = null_space(&g, 3, 1e-12);
+        assert_eq!(count, 1);
+        let want = [2.0, -1.0, 1.0];
+        let norm = 6f64.sqrt();
+        let s = basis[0][0] * want[0] / norm;
+        let sign = s.signum();
+        for i in 0..3 {
+            assert!((basis[0][i] - sign * want[i] / norm).abs() < 1e-10);
+        }
+        assert_eq!(rank(&g, 3, 1e-12), 2);
+    }
+}

@@ -1,0 +1,79 @@
+//! A tilting-platform test (as in ISO 16231-2 and at test stations): the
+//! vehicle stands straight on the platform's deck, optionally on four
+//! plates at different heights, rotated on the deck so that its heading
+//! from the platform's uphill direction is `rotation`; the deck tilts from
+//! level. Every step's wheel loads and joint angle, the events and the
+//! overturn come from the statics core.
+
+use glam::DVec2;
+
+use super::tilt::{tilt_on, TiltError};
+use crate::ground::{Platform, PlatformError};
+use crate::mechanics::continuation::Overturn;
+use crate::mechanics::{ContactSpec, Equilibrium};
+use crate::vehicle::Vehicle;
+
+/// One step of the test.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlatformStep {
+    /// Tilt of the deck, rad.
+    pub tilt_rad: f64,
+    /// Normal loads, N: rear left, rear right, front left, front right.
+    pub loads_n: [f64; 4],
+    /// Joint angle, rad.
+    pub joint_rad: f64,
+    /// Which tyres have lifted.
+    pub lifted: [bool; 4],
+}
+
+impl PlatformStep {
+    fn of(tilt_rad: f64, e: &Equilibrium) -> Self {
+        Self {
+            tilt_rad,
+            loads_n: e.loads_n,
+            joint_rad: e.joint_rad,
+            lifted: e.lifted,
+        }
+    }
+}
+
+/// Why a platform test cannot be run.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum PlatformTestError {
+    /// The plates are out of range.
+    #[error(transparent)]
+    Platform(#[from] PlatformError),
+    /// The tilt could not be followed.
+    #[error(transparent)]
+    Tilt(#[from] TiltError),
+}
+
+/// Run the test: `plates_m` are the plates' heights under the rear left,
+/// rear right, front left and front right wheel (zero for a plain deck).
+/// `on_step` sees each step of the continuation.
+pub fn platform_test(
+    vehicle: &Vehicle,
+    contacts: &ContactSpec,
+    rotation_from_uphill_rad: f64,
+    plates_m: [f64; 4],
+    friction: Option<f64>,
+    mut on_step: impl FnMut(PlatformStep),
+) -> Result<Overturn, PlatformTestError> {
+    let centre = vehicle_centre(vehicle);
+    let deck = Platform::new(centre, DVec2::X, plates_m)?;
+    Ok(tilt_on(
+        vehicle,
+        contacts,
+        &deck,
+        rotation_from_uphill_rad,
+        friction,
+        |a, e| on_step(PlatformStep::of(a, e)),
+    )?)
+}
+
+/// The middle of the four contact centres, standing straight (where the
+/// plates meet).
+fn vehicle_centre(vehicle: &Vehicle) -> DVec2 {
+    let s = vehicle.stance_straight();
+    s.contacts.iter().map(|c| (c.a + c.b) * 0.5).sum::<DVec2>() / 4.0
+}
