@@ -155,7 +155,10 @@ const MAX_ITERATIONS: usize = 600;
 const TRUST: f64 = 0.01;
 /// Converged when every generalised force is below this fraction of the
 /// weight (moments over the vehicle's length).
-const FORCE_TOL: f64 = 1e-7;
+const FORCE_TOL: f64 = 1e-6;
+/// A Newton step that moves the vehicle by more than this (rad, or vehicle
+/// lengths) moves the rolling anchors along with the wheels.
+const FOLLOW_STEP: f64 = 1e-5;
 /// Curvature below this fraction of the stiffest is taken as flat in the
 /// saddle-free step.
 const SADDLE_FLOOR: f64 = 1e-6;
@@ -482,7 +485,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     /// Touching contacts get anchors where they are; lifted ones lose them;
     /// rolling anchors roll along with their wheel (the rolling condition is
     /// on velocities, so it is integrated step by step).
-    fn update_anchors(&self, state: &mut State) {
+    fn update_anchors(&self, state: &mut State, follow: bool) {
         let m = self.model;
         let c = state.config;
         // Each tyre's centre of pressure moved along since its anchors were
@@ -508,17 +511,32 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 continue;
             }
             let (w0, w1) = (comp[0].max(0.0), comp[1].max(0.0));
-            if w0 + w1 > 0.0 {
-                state.anchors.cop[i] = w1 / (w0 + w1);
-            }
-            let lam = state.anchors.cop[i];
+            let old = state.anchors.cop[i];
+            // The centre of pressure follows the loads while the vehicle
+            // moves, or jumps to the loaded end when the other lifts; near
+            // the equilibrium it stays, so that Newton converges.
+            let lam = if w0 + w1 > 0.0 && (follow || w0 == 0.0 || w1 == 0.0) {
+                w1 / (w0 + w1)
+            } else {
+                old
+            };
+            state.anchors.cop[i] = lam;
             let a = state.anchors.tyres[i].get_or_insert(ground);
+            if lam != old {
+                // The centre of pressure moved along the segment: the grip
+                // moves with it and keeps its tangential stretch, so that
+                // the force does not jump.
+                let at = |l: f64| (pts[0] - a[0]) * (1.0 - l) + (pts[1] - a[1]) * l;
+                let shift = at(lam) - at(old);
+                a[0] += shift;
+                a[1] += shift;
+            }
             let pc = pts[0] * (1.0 - lam) + pts[1] * lam;
             let n = self.ground.normal(pc.truncate()).unwrap_or(DVec3::Z);
             let f = tangent(rot * tyre.forward, n);
             let along = (pc - (a[0] * (1.0 - lam) + a[1] * lam)).dot(f);
             rolled[i] = (along, f);
-            if tyre.wheels == Wheels::Rolling {
+            if follow && tyre.wheels == Wheels::Rolling {
                 a[0] += f * along;
                 a[1] += f * along;
             }
@@ -574,8 +592,12 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         let w = m.mass_kg * g.length();
         let tol = FORCE_TOL * w;
         let start = state.config;
+        // Rolling anchors follow the wheels while the vehicle moves (the
+        // rolling condition is on velocities and is integrated step by
+        // step); near the equilibrium they stay, so that Newton converges.
+        let mut follow = true;
         for iter in 0..MAX_ITERATIONS {
-            self.update_anchors(state);
+            self.update_anchors(state, follow);
             let (e, q, detail) = self.eval(state, g)?;
             let grad = self.scaled_gradient(&q);
             let gmax = grad.iter().fold(0.0f64, |a, x| a.max(x.abs()));
@@ -613,7 +635,8 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             // step (each eigen-direction scaled by its curvature's size), so
             // that a body falling along a direction of negative or no
             // curvature keeps moving at the trust region's pace.
-            let mut step = match cholesky_solve(&h, &rhs, n) {
+            let newton = cholesky_solve(&h, &rhs, n).filter(|s| libm::sqrt(dot(s, s)) <= TRUST * l);
+            let mut step = match newton {
                 Some(s) => s,
                 None => {
                     let (vals, vecs) = eigen_sym(&h, n);
@@ -651,6 +674,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     *x *= limit / norm;
                 }
             }
+            let before = state.config;
             let mut accepted = self.line_search(state, g, e, &grad, step, w * l);
             if !accepted {
                 // Steepest descent at the trust region's pace.
@@ -669,6 +693,9 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 let turned = self.turned(&start, &state.config);
                 return Err(self.ran_off(state, g, turned));
             }
+            let moved = self.turned(&before, &state.config)[0]
+                + (state.config.position_m - before.position_m).length() / l;
+            follow = moved > FOLLOW_STEP;
             let turned = self.turned(&start, &state.config);
             let travel = (state.config.position_m - start.position_m).length() / l;
             if turned[0] > MAX_EXCURSION_RAD || turned[1] > MAX_EXCURSION_RAD || travel > MAX_TRAVEL
