@@ -47,6 +47,7 @@ pub mod ground;
 pub mod loads;
 mod math;
 pub mod mazzetto2013;
+pub mod measures;
 pub mod mechanics;
 pub mod monitor;
 pub mod overturn;

@@ -74,6 +74,11 @@ pub struct State {
 }
 
 impl State {
+    /// Where along tyre `i`'s contact segment its load acts (0 at end 0).
+    pub fn anchors_cop(&self, i: usize) -> f64 {
+        self.anchors.cop[i]
+    }
+
     /// The reference configuration, nothing touched yet.
     pub const REFERENCE: State = State {
         config: Config::REFERENCE,

@@ -124,12 +124,6 @@ pub(crate) fn null_space(g: &Mat7, n: usize, tol: f64) -> ([Vec7; N], usize) {
     (basis, count)
 }
 
-/// Rank of the Gram matrix `g` over `n` coordinates (eigenvalues above
-/// `tol` times the largest).
-pub(crate) fn rank(g: &Mat7, n: usize, tol: f64) -> usize {
-    n - null_space(g, n, tol).1
-}
-
 pub(crate) fn dot(a: &Vec7, b: &Vec7) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -182,6 +176,5 @@ mod tests {
         for i in 0..3 {
             assert!((basis[0][i] - sign * want[i] / norm).abs() < 1e-10);
         }
-        assert_eq!(rank(&g, 3, 1e-12), 2);
     }
 }

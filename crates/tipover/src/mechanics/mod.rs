@@ -22,7 +22,7 @@
 pub mod continuation;
 pub mod equilibrium;
 pub mod kinematics;
-mod linalg;
+pub(crate) mod linalg;
 pub mod model;
 
 pub use continuation::{overturn, Event, EventKind, Overturn, OverturnError, TiltPath};
