@@ -16,6 +16,7 @@ use toml::Spanned;
 use crate::vehicle::{
     AddedMass, AddedMassError, ArticulatedSpec, AxleSpec, Body, CgSpec, ConventionalSpec,
     FrontAxleSpec, HalfSpec, PivotSpec, TankShape, TankSpec, Vehicle, VehicleError,
+    MAX_TYRE_STIFFNESS_N_M, MIN_TYRE_STIFFNESS_N_M,
 };
 
 /// A vehicle read from a file.
@@ -181,7 +182,11 @@ fn finish(
     }
     let list: Vec<AddedMass> = added.iter().map(|n| n.mass).collect();
     let with_masses = bare.with_added_masses(&list).map_err(|e: AddedMassError| {
-        let m = &masses[e.index];
+        // An error always names an entry of a non-empty list; should one
+        // ever not, it is still an error about the vehicle, never a panic.
+        let Some(m) = masses.get(e.index) else {
+            return located(text, None, Some(e.error.field), e.to_string());
+        };
         let key = e.error.field.trim_start_matches("at.");
         let span = match key {
             "mass_kg" => Some(m.mass_kg.span()),
@@ -240,7 +245,9 @@ fn finish(
         .with_tanks(&specs)
         .map_err(|e: AddedMassError| {
             let index = e.index.min(tanks.len().saturating_sub(1));
-            let t = &tanks[index];
+            let Some(t) = tanks.get(index) else {
+                return located(text, None, Some(e.error.field), e.to_string());
+            };
             let key = match e.error.field {
                 "at.forward_m" => "forward_m",
                 "at.left_m" => "left_m",
@@ -300,6 +307,15 @@ fn tyre_stiffness(text: &str, axles: [(&str, Option<&Num>); 2]) -> Result<[f64; 
                     Some(v.span()),
                     Some(field),
                     format!("`{field}` = {shown}: must be greater than zero"),
+                ));
+            }
+            if !(MIN_TYRE_STIFFNESS_N_M..=MAX_TYRE_STIFFNESS_N_M).contains(&x) {
+                let shown = text.get(v.span()).unwrap_or("");
+                return Err(located(
+                    text,
+                    Some(v.span()),
+                    Some(field),
+                    format!("`{field}` = {shown}: must be at least {MIN_TYRE_STIFFNESS_N_M} N/m and at most {MAX_TYRE_STIFFNESS_N_M} N/m"),
                 ));
             }
             *slot = Some(x);

@@ -3,7 +3,7 @@
 //! composite (SPEC section 9).
 
 use super::{
-    cg_height, finite, positive, ArticulatedSpec, CgSpec, ConventionalSpec, Problem, Vehicle,
+    cg_height, coordinate, mass, ArticulatedSpec, CgSpec, ConventionalSpec, Problem, Vehicle,
     VehicleError,
 };
 
@@ -43,16 +43,22 @@ pub struct AddedMassError {
 impl AddedMass {
     /// Check one mass: positive and finite, position finite, above the ground.
     pub fn check(&self) -> Result<(), VehicleError> {
-        positive("mass_kg", self.mass_kg)?;
-        finite("at.forward_m", self.at.forward_m)?;
-        finite("at.left_m", self.at.left_m)?;
+        mass("mass_kg", self.mass_kg)?;
+        coordinate("at.forward_m", self.at.forward_m)?;
+        coordinate("at.left_m", self.at.left_m)?;
         cg_height("at.height_m", self.at.height_m)?;
         Ok(())
     }
 }
 
-/// Mass and centre of gravity of a body with masses added.
+/// Mass and centre of gravity of a body with masses added. A body without
+/// added masses keeps its own values exactly: recomputing `m x / m` rounds,
+/// and a centre of gravity on the edge of the support polygon could move out.
 fn composite(mass_kg: f64, cg: CgSpec, added: impl Iterator<Item = AddedMass>) -> (f64, CgSpec) {
+    let mut added = added.peekable();
+    if added.peek().is_none() {
+        return (mass_kg, cg);
+    }
     let (mut m, mut x, mut y, mut z) = (
         mass_kg,
         mass_kg * cg.forward_m,
@@ -103,6 +109,9 @@ impl Vehicle {
             m.check()
                 .and_then(|()| self.has_body(m.body))
                 .map_err(|error| AddedMassError { index, error })?;
+        }
+        if masses.is_empty() {
+            return Ok(*self);
         }
         let on = |b: Body| masses.iter().copied().filter(move |m| m.body == b);
         let recheck = |e: VehicleError| AddedMassError {

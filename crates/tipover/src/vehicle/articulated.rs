@@ -8,8 +8,8 @@
 use glam::DVec3;
 
 use super::{
-    axle, cg_height, cg_inside, finite, limit_angle, positive, AxleSpec, CgSpec, KinematicsError,
-    PivotSpec, TankSpec, VehicleError, MAX_TANKS,
+    axle, cg_height, cg_inside, coordinate, length, limit_angle, mass, stop_angle, AxleSpec,
+    CgSpec, KinematicsError, PivotSpec, Problem, TankSpec, VehicleError, MAX_MASS_KG, MAX_TANKS,
 };
 use crate::math::{asin, atan, cos, sin, sqrt};
 use crate::stance::{Frame2, Part, Pivot, Pose, Stance};
@@ -58,10 +58,10 @@ impl Articulated {
     /// polygon straight and at full articulation, limit in (0, 90) degrees.
     pub fn new(spec: ArticulatedSpec) -> Result<Self, VehicleError> {
         for (h, names) in [(&spec.front, FRONT), (&spec.rear, REAR)] {
-            positive(names[0], h.mass_kg)?;
-            positive(names[1], h.joint_to_axle_m)?;
-            finite(names[2], h.cg.forward_m)?;
-            finite(names[3], h.cg.left_m)?;
+            mass(names[0], h.mass_kg)?;
+            length(names[1], h.joint_to_axle_m)?;
+            coordinate(names[2], h.cg.forward_m)?;
+            coordinate(names[3], h.cg.left_m)?;
             cg_height(names[4], h.cg.height_m)?;
             axle(
                 names[5],
@@ -72,11 +72,18 @@ impl Articulated {
                 },
             )?;
         }
+        if spec.front.mass_kg + spec.rear.mass_kg > MAX_MASS_KG {
+            return Err(VehicleError {
+                field: "rear.mass_kg",
+                value: spec.rear.mass_kg,
+                problem: Problem::TotalMassTooLarge,
+            });
+        }
         limit_angle("max_articulation_rad", spec.max_articulation_rad)?;
         if let Some(j) = spec.roll_joint {
-            positive("roll_joint.height_m", j.height_m)?;
+            length("roll_joint.height_m", j.height_m)?;
             if let Some(stop) = j.stop_rad {
-                limit_angle("roll_joint.stop_rad", stop)?;
+                stop_angle("roll_joint.stop_rad", stop)?;
             }
         }
         let v = Self {

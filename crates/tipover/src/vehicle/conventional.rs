@@ -6,8 +6,8 @@
 use glam::{DVec2, DVec3};
 
 use super::{
-    axle, cg_height, cg_inside, finite, limit_angle, positive, CgSpec, KinematicsError, Problem,
-    TankSpec, VehicleError, MAX_TANKS,
+    axle, cg_height, cg_inside, coordinate, finite, length, limit_angle, mass, stop_angle, CgSpec,
+    KinematicsError, Problem, TankSpec, VehicleError, MAX_TANKS,
 };
 use crate::math::{atan, perp, tan, unit};
 use crate::stance::{Frame2, Part, Pivot, Pose, Stance};
@@ -93,11 +93,11 @@ impl Conventional {
     /// gravity above ground and inside the support polygon at every steering
     /// position, steering limit in (0, 90) degrees.
     pub fn new(spec: ConventionalSpec) -> Result<Self, VehicleError> {
-        positive("mass_kg", spec.mass_kg)?;
-        positive("wheelbase_m", spec.wheelbase_m)?;
+        mass("mass_kg", spec.mass_kg)?;
+        length("wheelbase_m", spec.wheelbase_m)?;
         limit_angle("max_steer_rad", spec.max_steer_rad)?;
-        finite("cg.forward_m", spec.cg.forward_m)?;
-        finite("cg.left_m", spec.cg.left_m)?;
+        coordinate("cg.forward_m", spec.cg.forward_m)?;
+        coordinate("cg.left_m", spec.cg.left_m)?;
         cg_height("cg.height_m", spec.cg.height_m)?;
         axle(
             "front_axle.track_m",
@@ -129,9 +129,9 @@ impl Conventional {
             });
         }
         if let Some(p) = spec.front_axle.pivot {
-            positive("front_axle.pivot.height_m", p.height_m)?;
+            length("front_axle.pivot.height_m", p.height_m)?;
             if let Some(stop) = p.stop_rad {
-                limit_angle("front_axle.pivot.stop_rad", stop)?;
+                stop_angle("front_axle.pivot.stop_rad", stop)?;
             }
         }
         let v = Self {

@@ -49,9 +49,31 @@ pub enum Problem {
     /// The centre of gravity at or below the ground.
     #[error("the centre of gravity must be above the ground (height greater than zero)")]
     CgNotAboveGround,
-    /// A steering or articulation limit outside (0, 90) degrees.
-    #[error("must be strictly between 0 and 90 degrees")]
+    /// A steering, articulation or stop angle outside
+    /// [`MIN_LIMIT_ANGLE_RAD`, `MAX_LIMIT_ANGLE_RAD`] (0.1 to 89.9 degrees).
+    #[error("must be strictly between 0 and 90 degrees: from 0.1 to 89.9 degrees")]
     AngleOutOfRange,
+    /// A stop angle outside [`MIN_STOP_ANGLE_RAD`, `MAX_LIMIT_ANGLE_RAD`].
+    #[error("must be strictly between 0 and 90 degrees: from 1e-9 rad (about 6e-8 degrees) to 89.9 degrees")]
+    StopOutOfRange,
+    /// A mass outside [`MIN_MASS_KG`, `MAX_MASS_KG`].
+    #[error("must be at least 0.001 kg (1 g) and at most 1000000 kg")]
+    MassOutOfRange,
+    /// The vehicle's total mass (added masses and liquid included) above
+    /// [`MAX_MASS_KG`].
+    #[error(
+        "the vehicle's total mass, added masses and liquid included, must be at most 1000000 kg"
+    )]
+    TotalMassTooLarge,
+    /// A length (or a height above the ground) outside [`MIN_LENGTH_M`, `MAX_LENGTH_M`].
+    #[error("must be at least 0.001 m (1 mm) and at most 100 m")]
+    LengthOutOfRange,
+    /// A position further than [`MAX_LENGTH_M`] from its frame's origin.
+    #[error("must be between -100 m and 100 m")]
+    CoordinateOutOfRange,
+    /// A liquid density outside [`MIN_DENSITY_KG_M3`, `MAX_DENSITY_KG_M3`].
+    #[error("must be at least 1 kg/m^3 and at most 25000 kg/m^3")]
+    DensityOutOfRange,
     /// A tyre as wide as the track or wider: the two tyres of the axle overlap.
     #[error("the tyre width must be smaller than the track, or the axle's two tyres overlap")]
     TyresOverlap,
@@ -75,6 +97,36 @@ pub enum Problem {
     #[error("the centre of gravity lies outside the support polygon ({0}): the vehicle would tip over on level ground")]
     CgOutsideSupport(&'static str),
 }
+
+/// Smallest mass of a body, an added mass or a half, kg (1 g): below it the
+/// products of mass and length that the composites and loads use reach the
+/// subnormal range for lengths near [`MIN_LENGTH_M`] and lose precision.
+pub const MIN_MASS_KG: f64 = 1e-3;
+/// Largest mass of any body, added mass, half or whole vehicle, kg: ten times
+/// the heaviest tractors; loads and moments stay far from overflow.
+pub const MAX_MASS_KG: f64 = 1e6;
+/// Smallest length or height above the ground, m (1 mm): a smaller one is a
+/// typing error, and subnormal lengths made results wrong (a joint of
+/// 2.2e-322 m) or bisections slow (a tank 1e-308 m high).
+pub const MIN_LENGTH_M: f64 = 1e-3;
+/// Largest length, height or distance of a position from its frame's origin, m.
+pub const MAX_LENGTH_M: f64 = 100.0;
+/// Smallest steering, articulation or stop limit, rad (0.1 degree): below
+/// it the minimum turning radius overflows.
+pub const MIN_LIMIT_ANGLE_RAD: f64 = 0.1 * core::f64::consts::PI / 180.0;
+/// Smallest stop of a pivoting axle or roll joint, rad: a stop this small
+/// already behaves as a locked axle; it keeps subnormal angles out.
+pub const MIN_STOP_ANGLE_RAD: f64 = 1e-9;
+/// Largest steering, articulation or stop limit, rad (89.9 degrees).
+pub const MAX_LIMIT_ANGLE_RAD: f64 = 89.9 * core::f64::consts::PI / 180.0;
+/// Smallest liquid density, kg/m^3 (a gas is not a liquid load).
+pub const MIN_DENSITY_KG_M3: f64 = 1.0;
+/// Largest liquid density, kg/m^3 (denser than any element; mercury is 13 534).
+pub const MAX_DENSITY_KG_M3: f64 = 25_000.0;
+/// Smallest tyre vertical stiffness, N/m (far softer than any tyre).
+pub const MIN_TYRE_STIFFNESS_N_M: f64 = 1e3;
+/// Largest tyre vertical stiffness, N/m (far stiffer than any tyre).
+pub const MAX_TYRE_STIFFNESS_N_M: f64 = 1e9;
 
 /// A vehicle parameter that cannot describe a real vehicle.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -220,6 +272,16 @@ impl Vehicle {
                 problem: Problem::CgOutsideSupport(position),
             },
         };
+        if v.mass_kg() > MAX_MASS_KG {
+            return Err(AddedMassError {
+                index: tanks.len().saturating_sub(1),
+                error: VehicleError {
+                    field: "fill_fraction",
+                    value: v.mass_kg(),
+                    problem: Problem::TotalMassTooLarge,
+                },
+            });
+        }
         if crate::stability::Support::new(&v.stance_straight()).is_err() {
             return Err(fail("straight ahead, liquid at rest"));
         }
@@ -348,10 +410,84 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, VehicleEr
     }
 }
 
+/// `value` must lie in `[lo, hi]`, or `problem`.
+fn within(
+    field: &'static str,
+    value: f64,
+    lo: f64,
+    hi: f64,
+    problem: Problem,
+) -> Result<f64, VehicleError> {
+    if (lo..=hi).contains(&value) {
+        Ok(value)
+    } else {
+        Err(VehicleError {
+            field,
+            value,
+            problem,
+        })
+    }
+}
+
+/// A mass: finite, positive, in [`MIN_MASS_KG`, `MAX_MASS_KG`].
+pub(crate) fn mass(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    positive(field, value)?;
+    within(
+        field,
+        value,
+        MIN_MASS_KG,
+        MAX_MASS_KG,
+        Problem::MassOutOfRange,
+    )
+}
+
+/// A length: finite, positive, in [`MIN_LENGTH_M`, `MAX_LENGTH_M`].
+pub(crate) fn length(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    positive(field, value)?;
+    within(
+        field,
+        value,
+        MIN_LENGTH_M,
+        MAX_LENGTH_M,
+        Problem::LengthOutOfRange,
+    )
+}
+
+/// A coordinate of a position: finite, within [`MAX_LENGTH_M`] of the origin.
+pub(crate) fn coordinate(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    finite(field, value)?;
+    within(
+        field,
+        value,
+        -MAX_LENGTH_M,
+        MAX_LENGTH_M,
+        Problem::CoordinateOutOfRange,
+    )
+}
+
+/// A liquid density: finite, in [`MIN_DENSITY_KG_M3`, `MAX_DENSITY_KG_M3`].
+pub(crate) fn density(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    positive(field, value)?;
+    within(
+        field,
+        value,
+        MIN_DENSITY_KG_M3,
+        MAX_DENSITY_KG_M3,
+        Problem::DensityOutOfRange,
+    )
+}
+
+/// A height above the ground: finite, above it, in [`MIN_LENGTH_M`, `MAX_LENGTH_M`].
 pub(crate) fn cg_height(field: &'static str, value: f64) -> Result<f64, VehicleError> {
     finite(field, value)?;
     if value > 0.0 {
-        Ok(value)
+        within(
+            field,
+            value,
+            MIN_LENGTH_M,
+            MAX_LENGTH_M,
+            Problem::LengthOutOfRange,
+        )
     } else {
         Err(VehicleError {
             field,
@@ -363,7 +499,7 @@ pub(crate) fn cg_height(field: &'static str, value: f64) -> Result<f64, VehicleE
 
 pub(crate) fn limit_angle(field: &'static str, value: f64) -> Result<f64, VehicleError> {
     finite(field, value)?;
-    if value > 0.0 && value < core::f64::consts::FRAC_PI_2 {
+    if (MIN_LIMIT_ANGLE_RAD..=MAX_LIMIT_ANGLE_RAD).contains(&value) {
         Ok(value)
     } else {
         Err(VehicleError {
@@ -374,13 +510,26 @@ pub(crate) fn limit_angle(field: &'static str, value: f64) -> Result<f64, Vehicl
     }
 }
 
+/// The stop of a pivoting axle or roll joint, in
+/// [`MIN_STOP_ANGLE_RAD`, `MAX_LIMIT_ANGLE_RAD`].
+pub(crate) fn stop_angle(field: &'static str, value: f64) -> Result<f64, VehicleError> {
+    finite(field, value)?;
+    within(
+        field,
+        value,
+        MIN_STOP_ANGLE_RAD,
+        MAX_LIMIT_ANGLE_RAD,
+        Problem::StopOutOfRange,
+    )
+}
+
 pub(crate) fn axle(
     track_field: &'static str,
     tyre_field: &'static str,
     axle: &AxleSpec,
 ) -> Result<(), VehicleError> {
-    positive(track_field, axle.track_m)?;
-    positive(tyre_field, axle.tyre_width_m)?;
+    length(track_field, axle.track_m)?;
+    length(tyre_field, axle.tyre_width_m)?;
     if axle.tyre_width_m >= axle.track_m {
         return Err(VehicleError {
             field: tyre_field,

@@ -13,7 +13,7 @@
 
 use glam::{DVec2, DVec3};
 
-use super::{cg_height, finite, positive, Body, CgSpec, Problem, VehicleError};
+use super::{cg_height, coordinate, density, finite, length, Body, CgSpec, Problem, VehicleError};
 
 /// Most tanks a vehicle can carry.
 pub const MAX_TANKS: usize = 4;
@@ -52,10 +52,10 @@ pub struct TankSpec {
 impl TankSpec {
     /// Check: positive sizes and density, fill in [0, 1], floor above ground.
     pub fn check(&self) -> Result<(), VehicleError> {
-        positive("length_m", self.length_m)?;
-        positive("width_m", self.width_m)?;
-        positive("height_m", self.height_m)?;
-        positive("density_kg_m3", self.density_kg_m3)?;
+        length("length_m", self.length_m)?;
+        length("width_m", self.width_m)?;
+        length("height_m", self.height_m)?;
+        density("density_kg_m3", self.density_kg_m3)?;
         if self.shape == TankShape::HorizontalCylinder
             && (self.width_m - self.height_m).abs() > 1e-12 * self.height_m
         {
@@ -73,8 +73,8 @@ impl TankSpec {
                 problem: Problem::FillOutOfRange,
             });
         }
-        finite("at.forward_m", self.at.forward_m)?;
-        finite("at.left_m", self.at.left_m)?;
+        coordinate("at.forward_m", self.at.forward_m)?;
+        coordinate("at.left_m", self.at.left_m)?;
         cg_height("at.height_m", self.at.height_m)?;
         Ok(())
     }

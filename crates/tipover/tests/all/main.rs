@@ -4,6 +4,7 @@ mod beyond;
 mod closed_forms;
 mod common;
 mod golden;
+mod input_limits;
 mod pivot;
 mod properties;
 mod roll_joint;
