@@ -35,13 +35,60 @@ pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
-/// A number for a CSV or text table: fixed decimals.
+/// A number for a CSV or text table: fixed decimals. A negative number that
+/// rounds to zero is written `0.000`, never `-0.000` (nor is -0.0 itself).
 pub fn num(x: f64, decimals: usize) -> String {
-    format!("{x:.decimals$}")
+    let s = format!("{x:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+        _ => s,
+    }
 }
 
-/// Round to `decimals` places for JSON, so that files stay readable.
+/// Round to `decimals` places for JSON, so that files stay readable; never
+/// negative zero, and a number too large to scale is kept as it is.
 pub fn round(x: f64, decimals: i32) -> f64 {
     let k = 10f64.powi(decimals);
-    (x * k).round() / k
+    let scaled = x * k;
+    if !scaled.is_finite() {
+        return x;
+    }
+    // Adding +0.0 turns -0.0 into +0.0 and changes nothing else.
+    (scaled.round() / k) + 0.0
+}
+
+/// A number as given, for an error message: plain when of ordinary size,
+/// in exponent form when very large or small (1e200, not 201 digits).
+pub fn shown(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 || (1e-4..1e9).contains(&a) || !a.is_finite() {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_negative_zero() {
+        assert_eq!(num(-0.0, 5), "0.00000");
+        assert_eq!(num(-0.000001, 5), "0.00000");
+        assert_eq!(num(-0.00001, 5), "-0.00001");
+        assert_eq!(num(-1.5, 1), "-1.5");
+        assert_eq!(num(-0.4, 0), "0");
+        assert!(round(-0.0000001, 6).is_sign_positive());
+        assert!(round(-0.0, 6).is_sign_positive());
+        assert_eq!(round(1e300, 6).to_bits(), 1e300f64.to_bits());
+    }
+
+    #[test]
+    fn numbers_in_messages_stay_short() {
+        assert_eq!(shown(1e200), "1e200");
+        assert_eq!(shown(1e-300), "1e-300");
+        assert_eq!(shown(2.5), "2.5");
+        assert_eq!(shown(-50.0), "-50");
+    }
 }

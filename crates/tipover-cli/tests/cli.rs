@@ -288,3 +288,325 @@ fn a_closed_pipe_ends_quietly() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+// Hostile input (issue 9, items 8 to 12): every refusal exits 2 with a
+// message that names the file and field or the flag and the limit; nothing
+// panics (exit 101), aborts, or prints NaN, infinity or negative zero.
+
+/// A scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("tipover-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A shipped vehicle file with each `(key line start, replacement line)` applied.
+fn edited(dir: &std::path::Path, shipped: &str, edits: &[(&str, &str)]) -> String {
+    let mut text = std::fs::read_to_string(root().join("vehicles").join(shipped)).unwrap();
+    for (start, line) in edits {
+        // A start ending in a newline is a whole line.
+        let old = match start.strip_suffix('\n') {
+            Some(whole) => format!("{whole}\n"),
+            None => text
+                .lines()
+                .find(|l| l.starts_with(start))
+                .unwrap_or_else(|| panic!("no line `{start}` in {shipped}"))
+                .to_string(),
+        };
+        assert!(text.contains(&old), "no `{old}` in {shipped}");
+        text = text.replacen(&old, line, 1);
+    }
+    let path = dir.join(shipped.replace('/', "-"));
+    std::fs::write(&path, text).unwrap();
+    path.to_str().unwrap().to_string()
+}
+
+/// Exit 2 (an error, not a panic) and stderr naming each of `words`.
+fn refused(o: &Output, words: &[&str]) {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    for w in words {
+        assert!(e.contains(w), "`{w}` not in: {e}");
+    }
+}
+
+/// No field of a CSV or JSON output is NaN, infinite or negative zero.
+fn all_numbers_clean(text: &str) {
+    for field in text.split([',', '\n', ' ', ':']) {
+        let f = field.trim().trim_end_matches(',');
+        let lower = f.to_ascii_lowercase();
+        assert!(
+            !(lower == "nan" || lower.contains("inf") && lower.parse::<f64>().is_ok()),
+            "not finite: {f}"
+        );
+        if let Some(rest) = f.strip_prefix('-') {
+            assert!(
+                !(rest.parse::<f64>().is_ok() && rest.bytes().all(|b| b == b'0' || b == b'.')),
+                "negative zero: {f}"
+            );
+        }
+    }
+}
+
+#[test]
+fn item8_a_centre_of_gravity_on_the_edge_does_not_panic() {
+    let dir = scratch("edge");
+    let v = edited(
+        &dir,
+        "mazzetto2013-conventional.toml",
+        &[
+            ("mass_kg", "mass_kg = 7"),
+            ("left_m", "left_m = 0.4219720619212748"),
+        ],
+    );
+    let o = tipover(&["tilt", "--vehicle", &v]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = edited(
+        &dir,
+        "mazzetto2013-conventional.toml",
+        &[
+            ("mass_kg", "mass_kg = 1e-308"),
+            ("forward_m", "forward_m = 1e-308"),
+        ],
+    );
+    let o = tipover(&["tilt", "--vehicle", &v]);
+    std::fs::remove_dir_all(&dir).ok();
+    refused(
+        &o,
+        &[
+            "mazzetto2013-conventional.toml",
+            "`mass_kg` = 1e-308",
+            "1 g",
+        ],
+    );
+}
+
+#[test]
+fn item9_steps_and_grids_have_stated_limits() {
+    let v = "vehicles/mazzetto2013-conventional.toml";
+    let o = tipover(&["tilt", "--vehicle", v, "--heading-step", "1e-6"]);
+    refused(&o, &["--heading-step", "at least 0.1"]);
+    let out = scratch("plots");
+    let out = out.to_str().unwrap();
+    let o = tipover(&[
+        "plot",
+        "tilt",
+        "--vehicle",
+        v,
+        "--heading-step",
+        "1e-300",
+        "--out-dir",
+        out,
+    ]);
+    refused(&o, &["--heading-step 1e-300", "at least 0.1"]);
+    let o = tipover(&[
+        "plot",
+        "circle",
+        "--vehicle",
+        v,
+        "--radius",
+        "5",
+        "--phi-step",
+        "1e-6",
+        "--out-dir",
+        out,
+    ]);
+    refused(&o, &["--phi-step", "at least 0.1"]);
+    std::fs::remove_dir_all(out).ok();
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        v,
+        "--radius",
+        "5",
+        "--slope",
+        "0:80:0.008",
+        "--phi",
+        "0:360:0.036",
+    ]);
+    refused(&o, &["--slope and --phi", "limit of 10000000 points"]);
+    assert!(o.stdout.is_empty(), "nothing written before the check");
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        v,
+        "--radius",
+        "5",
+        "--slope",
+        "0:40:0.1",
+        "--phi",
+        "0:360:0.1",
+        "--format",
+        "json",
+    ]);
+    refused(&o, &["limit of 100000 points for JSON"]);
+    for (cmd, limit) in [
+        (&["tilt", "--help"][..], "3600 headings"),
+        (&["circle", "--help"][..], "10000000 points"),
+        (&["plot", "circle", "--help"][..], "3601 positions"),
+        (&["plot", "tilt", "--help"][..], "3600 headings"),
+    ] {
+        let h = stdout(&tipover(cmd));
+        assert!(h.contains(limit), "{cmd:?}: {h}");
+        assert!(h.contains("1 MiB"), "{cmd:?}: {h}");
+    }
+}
+
+#[test]
+fn item9_vehicle_files_are_regular_and_small() {
+    let o = tipover(&["tilt", "--vehicle", "/dev/zero"]);
+    refused(&o, &["/dev/zero", "not a regular file"]);
+    let o = tipover(&["tilt", "--vehicle", "vehicles"]);
+    refused(&o, &["not a regular file"]);
+    let dir = scratch("big");
+    let big = dir.join("big.toml");
+    std::fs::write(&big, vec![b'#'; (1 << 20) + 1]).unwrap();
+    let o = tipover(&["tilt", "--vehicle", big.to_str().unwrap()]);
+    std::fs::remove_dir_all(&dir).ok();
+    refused(&o, &["big.toml", "1048576 bytes (1 MiB)"]);
+}
+
+#[test]
+fn item10_out_of_range_numbers_are_refused_not_printed_as_inf_or_nan() {
+    let v = "vehicles/mazzetto2013-conventional.toml";
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        v,
+        "--radius",
+        "5",
+        "--slope",
+        "10",
+        "--phi",
+        "0",
+        "--accel",
+        "1e308",
+    ]);
+    refused(&o, &["--accel 1e308", "50 m/s^2"]);
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        v,
+        "--radius",
+        "1e300",
+        "--slope",
+        "10",
+        "--phi",
+        "0",
+    ]);
+    refused(&o, &["--radius 1e300", "10000"]);
+    let dir = scratch("heavy");
+    let heavy = edited(
+        &dir,
+        "mazzetto2013-conventional.toml",
+        &[("mass_kg", "mass_kg = 1e308")],
+    );
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        &heavy,
+        "--radius",
+        "5",
+        "--slope",
+        "10",
+        "--phi",
+        "0",
+    ]);
+    std::fs::remove_dir_all(&dir).ok();
+    refused(&o, &["`mass_kg` = 1e308", "1000000 kg"]);
+}
+
+#[test]
+fn item10_no_negative_zero_nan_or_infinity_in_tables() {
+    for v in [
+        "vehicles/mazzetto2013-conventional.toml",
+        "vehicles/mazzetto2013-articulated.toml",
+        "vehicles/examples/articulated-oscillating.toml",
+        "vehicles/examples/conventional-at-work.toml",
+    ] {
+        for format in ["csv", "json"] {
+            let o = tipover(&[
+                "circle",
+                "--vehicle",
+                v,
+                "--radius",
+                "8",
+                "--slope",
+                "0:20:10",
+                "--phi",
+                "0:360:15",
+                "--format",
+                format,
+            ]);
+            assert!(o.status.success(), "{v}: {}", stderr(&o));
+            all_numbers_clean(&stdout(&o));
+        }
+        let o = tipover(&["tilt", "--vehicle", v, "--format", "csv"]);
+        assert!(o.status.success(), "{v}: {}", stderr(&o));
+        all_numbers_clean(&stdout(&o));
+    }
+}
+
+#[test]
+fn item11_subnormal_geometry_is_refused_by_field() {
+    let dir = scratch("subnormal");
+    let v = edited(
+        &dir,
+        "mazzetto2013-articulated.toml",
+        &[("joint_to_axle_m", "joint_to_axle_m = 2.2e-322")],
+    );
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        &v,
+        "--radius",
+        "5",
+        "--slope",
+        "0",
+        "--phi",
+        "0",
+    ]);
+    refused(&o, &["front.joint_to_axle_m", "1 mm"]);
+    let v = edited(
+        &dir,
+        "examples/conventional-at-work.toml",
+        &[("height_m = 0.6\n", "height_m = 1e-308\n")],
+    );
+    let o = tipover(&["tilt", "--vehicle", &v]);
+    std::fs::remove_dir_all(&dir).ok();
+    refused(&o, &["tank[0].height_m", "1 mm"]);
+}
+
+#[test]
+fn item12_messages_name_the_file_and_field_or_the_flag() {
+    let dir = scratch("joint");
+    let v = edited(
+        &dir,
+        "examples/articulated-oscillating.toml",
+        &[("height_m = 0.30", "height_m = 2.0")],
+    );
+    let o = tipover(&["tilt", "--vehicle", &v]);
+    std::fs::remove_dir_all(&dir).ok();
+    refused(
+        &o,
+        &[
+            "examples-articulated-oscillating.toml",
+            "roll_joint.height_m",
+            "front or rear",
+        ],
+    );
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        "vehicles/mazzetto2013-conventional.toml",
+        "--radius",
+        "5",
+        "--slope",
+        "10",
+        "--phi",
+        "0",
+        "--speed",
+        "1e200",
+    ]);
+    refused(&o, &["--speed 1e200", "50 m/s"]);
+}

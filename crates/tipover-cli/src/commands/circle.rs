@@ -36,18 +36,24 @@ use crate::vehicle_io;
 /// load_rl_n ... load_fr_n (static wheel loads, newtons, equal tyre
 /// stiffness; empty for a pivoting axle or when tipping), and the steering used: steer_left_deg and steer_right_deg (front
 /// wheels, conventional) and articulation_deg (articulated), positive left.
+///
+/// Limits: at most 10000000 points (slopes times positions) in CSV, which is
+/// written as it is computed, and 100000 in JSON, which is written at the end.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Vehicle file (TOML; see vehicles/README.md).
+    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
     #[arg(long)]
     vehicle: PathBuf,
-    /// Radius of the rear axle centre's circle, metres.
+    /// Radius of the rear axle centre's circle, metres, at most 10000 (and
+    /// at least the vehicle's minimum turning radius).
     #[arg(long)]
     radius: f64,
-    /// Slopes, degrees: START:END:STEP (inclusive) or one value; each in [0, 90).
+    /// Slopes, degrees: START:END:STEP (inclusive) or one value; each in [0, 90);
+    /// at most 1000000 values.
     #[arg(long)]
     slope: Sweep,
-    /// Angular positions on the circle, degrees: START:END:STEP or one value.
+    /// Angular positions on the circle, degrees: START:END:STEP or one value;
+    /// at most 1000000 values, and slopes times positions within the limits above.
     #[arg(long)]
     phi: Sweep,
     /// Which index: `physical` (the default, SPEC section 6) or `paper`, the
@@ -55,16 +61,16 @@ pub struct Args {
     /// physical force-angle margins of the stance the index uses.
     #[arg(long, value_enum, default_value_t = Index::Physical)]
     index: Index,
-    /// Speed of the rear axle centre along the circle, m/s (physical index
-    /// only): adds the centripetal acceleration of the centre of gravity to
-    /// the effective gravity. 0 is the quasi-static case.
-    #[arg(long, default_value_t = 0.0)]
+    /// Speed of the rear axle centre along the circle, m/s, from -50 to 50
+    /// (physical index only): adds the centripetal acceleration of the
+    /// centre of gravity to the effective gravity. 0 is the quasi-static case.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     speed: f64,
-    /// Acceleration along the path, m/s^2, negative when braking (physical
-    /// index only).
-    #[arg(long, default_value_t = 0.0)]
+    /// Acceleration along the path, m/s^2, from -50 to 50, negative when
+    /// braking (physical index only).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     accel: f64,
-    /// Tyre-ground friction coefficient (dimensionless): with it, the
+    /// Tyre-ground friction coefficient (dimensionless), above 0 and at most 10: with it, the
     /// failure column says what the point does: none, slides (the friction
     /// demand exceeds it), tips (the index of the support in force is below
     /// zero), or slides+tips.
@@ -151,6 +157,75 @@ fn steering_deg(s: Steering) -> (f64, f64, f64) {
     }
 }
 
+/// Most points of one CSV sweep (written as they are computed).
+pub const MAX_POINTS_CSV: usize = 10_000_000;
+/// Most points of one JSON sweep (held until the document is written).
+pub const MAX_POINTS_JSON: usize = 100_000;
+/// Largest circle radius, m.
+pub const MAX_RADIUS_M: f64 = 10_000.0;
+/// Largest speed either way, m/s (180 km/h, far above any tractor).
+pub const MAX_SPEED_M_S: f64 = 50.0;
+/// Largest acceleration or braking, m/s^2 (about 5 g).
+pub const MAX_ACCEL_M_S2: f64 = 50.0;
+/// Largest friction coefficient (rubber on dry concrete is about 1).
+pub const MAX_FRICTION: f64 = 10.0;
+
+/// `--friction`, if given: above 0 and at most [`MAX_FRICTION`].
+pub fn check_friction(friction: Option<f64>) -> Result<()> {
+    if let Some(mu) = friction {
+        if !(mu > 0.0 && mu <= MAX_FRICTION) {
+            bail!("--friction {}: the friction coefficient must be above 0 and at most {MAX_FRICTION}", crate::output::shown(mu));
+        }
+    }
+    Ok(())
+}
+
+/// `--radius`: positive, finite, at most [`MAX_RADIUS_M`].
+pub fn check_radius(radius_m: f64) -> Result<()> {
+    if !(radius_m > 0.0 && radius_m <= MAX_RADIUS_M) {
+        bail!(
+            "--radius {}: the radius must be above 0 and at most {MAX_RADIUS_M} metres",
+            crate::output::shown(radius_m)
+        );
+    }
+    Ok(())
+}
+
+/// `--speed` and `--accel` within their limits.
+fn check_motion(motion: Motion) -> Result<()> {
+    let (v, a) = (motion.speed_m_s, motion.accel_m_s2);
+    if !(v.abs() <= MAX_SPEED_M_S) {
+        bail!(
+            "--speed {}: the speed must be from -{MAX_SPEED_M_S} to {MAX_SPEED_M_S} m/s",
+            crate::output::shown(v)
+        );
+    }
+    if !(a.abs() <= MAX_ACCEL_M_S2) {
+        bail!(
+            "--accel {}: the acceleration must be from -{MAX_ACCEL_M_S2} to {MAX_ACCEL_M_S2} m/s^2",
+            crate::output::shown(a)
+        );
+    }
+    Ok(())
+}
+
+/// Every number of a row is finite (the empty optional ones aside).
+fn row_is_finite(r: &Row) -> bool {
+    let fixed = [
+        r.si_roll,
+        r.si_pitch,
+        r.roll_margin_deg,
+        r.pitch_margin_deg,
+        r.steer_left_deg,
+        r.steer_right_deg,
+        r.articulation_deg,
+    ];
+    let optional = [r.energy_roll_m, r.energy_pitch_m, r.ltr, r.friction_demand];
+    fixed.iter().all(|x| x.is_finite())
+        && optional.iter().flatten().all(|x| x.is_finite())
+        && r.loads_n.iter().flatten().all(|x| x.is_finite())
+}
+
 /// A number or an empty CSV field.
 fn opt(x: Option<f64>, decimals: usize) -> String {
     x.map_or(String::new(), |v| num(v, decimals))
@@ -166,24 +241,43 @@ pub fn phase_name(p: SupportPhase) -> &'static str {
     }
 }
 
-/// Evaluate the sweep: rows for what succeeded, failures for the rest.
-fn sweep(vehicle: &Vehicle, stiffness: [f64; 4], args: &Args) -> Result<(Vec<Row>, Vec<Failure>)> {
+/// Check the arguments and evaluate the sweep, handing each row that
+/// succeeded to `emit` as it is computed and each failure to `fail`.
+fn sweep(
+    vehicle: &Vehicle,
+    stiffness: [f64; 4],
+    args: &Args,
+    mut emit: impl FnMut(&Row) -> Result<()>,
+    mut fail: impl FnMut(Failure),
+) -> Result<()> {
     let radius_m = args.radius;
-    if !(radius_m.is_finite() && radius_m > 0.0) {
-        bail!("--radius {radius_m}: the radius must be a positive number of metres");
-    }
+    check_radius(radius_m)?;
+    check_friction(args.friction)?;
     let slopes = args.slope.values();
     if let Some(bad) = slopes.iter().find(|s| !(0.0..90.0).contains(*s)) {
-        bail!("--slope {bad}: each slope must be at least 0 and below 90 degrees");
+        bail!(
+            "--slope {}: each slope must be at least 0 and below 90 degrees",
+            crate::output::shown(*bad)
+        );
     }
     let phis = args.phi.values();
+    let (limit, format) = match args.format {
+        TableFormat::Csv => (MAX_POINTS_CSV, "CSV"),
+        TableFormat::Json => (MAX_POINTS_JSON, "JSON"),
+    };
+    let points = slopes.len().saturating_mul(phis.len());
+    if points > limit {
+        bail!(
+            "--slope and --phi: {} slopes times {} positions make {points} points, more than the limit of {limit} points for {format} output",
+            slopes.len(),
+            phis.len()
+        );
+    }
     let motion = Motion {
         speed_m_s: args.speed,
         accel_m_s2: args.accel,
     };
-    if !(motion.speed_m_s.is_finite() && motion.accel_m_s2.is_finite()) {
-        bail!("--speed and --accel must be finite numbers");
-    }
+    check_motion(motion)?;
     if args.index == Index::Paper && motion != Motion::STILL {
         bail!("--speed and --accel apply to the physical index only; the publication's construction is quasi-static");
     }
@@ -198,8 +292,6 @@ fn sweep(vehicle: &Vehicle, stiffness: [f64; 4], args: &Args) -> Result<(Vec<Row
         }
     };
     let (steer_left_deg, steer_right_deg, articulation_deg) = steering_deg(physical.steering());
-    let mut rows = Vec::with_capacity(slopes.len() * phis.len());
-    let mut failed = Vec::new();
     for &slope_deg in &slopes {
         for &phi_deg in &phis {
             let (slope, phi) = (slope_deg.to_radians(), phi_deg.to_radians());
@@ -225,7 +317,7 @@ fn sweep(vehicle: &Vehicle, stiffness: [f64; 4], args: &Args) -> Result<(Vec<Row
                         .wheel_loads(slope, phi, motion, stiffness)
                         .ok()
                         .and_then(Result::ok);
-                    rows.push(Row {
+                    let row = Row {
                         slope_deg,
                         phi_deg,
                         si_roll,
@@ -252,9 +344,19 @@ fn sweep(vehicle: &Vehicle, stiffness: [f64; 4], args: &Args) -> Result<(Vec<Row
                         steer_left_deg,
                         steer_right_deg,
                         articulation_deg,
-                    })
+                    };
+                    if row_is_finite(&row) {
+                        emit(&row)?;
+                    } else {
+                        fail(Failure {
+                            slope_deg,
+                            phi_deg,
+                            error: "a result is not a finite number: this point cannot be computed"
+                                .into(),
+                        });
+                    }
                 }
-                Err(error) => failed.push(Failure {
+                Err(error) => fail(Failure {
                     slope_deg,
                     phi_deg,
                     error,
@@ -262,50 +364,110 @@ fn sweep(vehicle: &Vehicle, stiffness: [f64; 4], args: &Args) -> Result<(Vec<Row
             }
         }
     }
-    Ok((rows, failed))
+    Ok(())
+}
+
+/// A failed point, on stderr.
+fn warn(f: &Failure) {
+    eprintln!(
+        "warning: slope {} deg, phi {} deg: {}",
+        f.slope_deg, f.phi_deg, f.error
+    );
+}
+
+/// The CSV header row.
+const CSV_HEADER: &str = "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,roll_part,energy_roll_m,energy_pitch_m,ltr,friction_demand,failure,load_rl_n,load_rr_n,load_fl_n,load_fr_n,steer_left_deg,steer_right_deg,articulation_deg";
+
+fn write_csv_row(out: &mut dyn Write, r: &Row) -> Result<()> {
+    writeln!(
+        out,
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        r.slope_deg,
+        r.phi_deg,
+        num(r.si_roll, 4),
+        num(r.si_pitch, 4),
+        num(r.roll_margin_deg, 4),
+        num(r.pitch_margin_deg, 4),
+        r.roll_edge,
+        r.pitch_edge,
+        r.support,
+        r.roll_part,
+        opt(r.energy_roll_m, 5),
+        opt(r.energy_pitch_m, 5),
+        opt(r.ltr, 5),
+        opt(r.friction_demand, 5),
+        r.failure.unwrap_or(""),
+        opt(r.loads_n.map(|l| l[0]), 1),
+        opt(r.loads_n.map(|l| l[1]), 1),
+        opt(r.loads_n.map(|l| l[2]), 1),
+        opt(r.loads_n.map(|l| l[3]), 1),
+        num(r.steer_left_deg, 4),
+        num(r.steer_right_deg, 4),
+        num(r.articulation_deg, 4),
+    )?;
+    Ok(())
 }
 
 pub fn run(args: &Args) -> Result<()> {
     let file = vehicle_io::load(&args.vehicle)?;
-    let (rows, failed) = sweep(&file.vehicle, file.tyre_stiffness_n_m, args)
-        .with_context(|| format!("circle study of {}", args.vehicle.display()))?;
-    let mut out = output::open(args.output.as_deref())?;
-    match args.format {
+    let context = || format!("circle study of {}", args.vehicle.display());
+    let (n_rows, n_failed) = match args.format {
         TableFormat::Csv => {
-            writeln!(
-                out,
-                "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,roll_part,energy_roll_m,energy_pitch_m,ltr,friction_demand,failure,load_rl_n,load_rr_n,load_fl_n,load_fr_n,steer_left_deg,steer_right_deg,articulation_deg"
-            )?;
-            for r in &rows {
-                writeln!(
-                    out,
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                    r.slope_deg,
-                    r.phi_deg,
-                    num(r.si_roll, 4),
-                    num(r.si_pitch, 4),
-                    num(r.roll_margin_deg, 4),
-                    num(r.pitch_margin_deg, 4),
-                    r.roll_edge,
-                    r.pitch_edge,
-                    r.support,
-                    r.roll_part,
-                    opt(r.energy_roll_m, 5),
-                    opt(r.energy_pitch_m, 5),
-                    opt(r.ltr, 5),
-                    opt(r.friction_demand, 5),
-                    r.failure.unwrap_or(""),
-                    opt(r.loads_n.map(|l| l[0]), 1),
-                    opt(r.loads_n.map(|l| l[1]), 1),
-                    opt(r.loads_n.map(|l| l[2]), 1),
-                    opt(r.loads_n.map(|l| l[3]), 1),
-                    num(r.steer_left_deg, 4),
-                    num(r.steer_right_deg, 4),
-                    num(r.articulation_deg, 4),
-                )?;
+            // Rows are written as they are computed; the output is opened
+            // only once the arguments have been checked.
+            let mut out: Option<Box<dyn Write>> = None;
+            let mut n_rows = 0usize;
+            let mut n_failed = 0usize;
+            let start = |out: &mut Option<Box<dyn Write>>| -> Result<()> {
+                if out.is_none() {
+                    let mut o = output::open(args.output.as_deref())?;
+                    writeln!(o, "{CSV_HEADER}")?;
+                    *out = Some(o);
+                }
+                Ok(())
+            };
+            sweep(
+                &file.vehicle,
+                file.tyre_stiffness_n_m,
+                args,
+                |r| {
+                    start(&mut out)?;
+                    if let Some(o) = out.as_mut() {
+                        write_csv_row(o, r)?;
+                    }
+                    n_rows += 1;
+                    Ok(())
+                },
+                |f| {
+                    warn(&f);
+                    n_failed += 1;
+                },
+            )
+            .with_context(context)?;
+            start(&mut out)?;
+            if let Some(o) = out.as_mut() {
+                o.flush()?;
             }
+            (n_rows, n_failed)
         }
         TableFormat::Json => {
+            let mut rows = Vec::new();
+            let mut failed = Vec::new();
+            sweep(
+                &file.vehicle,
+                file.tyre_stiffness_n_m,
+                args,
+                |r| {
+                    rows.push(*r);
+                    Ok(())
+                },
+                |f| failed.push(f),
+            )
+            .with_context(context)?;
+            for f in &failed {
+                warn(f);
+            }
+            let mut out = output::open(args.output.as_deref())?;
             let rounded: Vec<Row> = rows
                 .iter()
                 .map(|r| Row {
@@ -316,6 +478,12 @@ pub fn run(args: &Args) -> Result<()> {
                     steer_left_deg: round(r.steer_left_deg, 6),
                     steer_right_deg: round(r.steer_right_deg, 6),
                     articulation_deg: round(r.articulation_deg, 6),
+                    // +0.0 turns -0.0 into 0.0 (ltr on level ground).
+                    ltr: r.ltr.map(|x| x + 0.0),
+                    energy_roll_m: r.energy_roll_m.map(|x| x + 0.0),
+                    energy_pitch_m: r.energy_pitch_m.map(|x| x + 0.0),
+                    friction_demand: r.friction_demand.map(|x| x + 0.0),
+                    loads_n: r.loads_n.map(|l| l.map(|x| x + 0.0)),
                     ..*r
                 })
                 .collect();
@@ -331,21 +499,12 @@ pub fn run(args: &Args) -> Result<()> {
             };
             serde_json::to_writer_pretty(&mut out, &doc)?;
             writeln!(out)?;
+            out.flush()?;
+            (rows.len(), failed.len())
         }
-    }
-    out.flush()?;
-    if !failed.is_empty() {
-        for f in &failed {
-            eprintln!(
-                "warning: slope {} deg, phi {} deg: {}",
-                f.slope_deg, f.phi_deg, f.error
-            );
-        }
-        bail!(
-            "{} of {} points failed",
-            failed.len(),
-            failed.len() + rows.len()
-        );
+    };
+    if n_failed > 0 {
+        bail!("{n_failed} of {} points failed", n_failed + n_rows);
     }
     Ok(())
 }

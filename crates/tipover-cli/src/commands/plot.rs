@@ -40,17 +40,17 @@ enum What {
 /// position and slope (`-heatmap`) and SI_roll curves, one per slope (`-curves`).
 #[derive(Debug, clap::Args)]
 struct CircleArgs {
-    /// Vehicle file (TOML; see vehicles/README.md).
+    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
     #[arg(long)]
     vehicle: PathBuf,
-    /// Radius of the rear axle centre's circle, metres.
+    /// Radius of the rear axle centre's circle, metres, at most 10000.
     #[arg(long)]
     radius: f64,
     /// Slopes of the curves, degrees: START:END:STEP or one value, at most 8;
     /// the heatmap runs from 0 to the largest of them.
     #[arg(long, default_value = "0:40:10")]
     slope: Sweep,
-    /// Step of angular position, degrees, in (0, 90].
+    /// Step of angular position, degrees, from 0.1 to 90 (at most 3601 positions).
     #[arg(long, default_value_t = 2.0)]
     phi_step: f64,
     /// Slope of the top view, degrees.
@@ -66,10 +66,10 @@ struct CircleArgs {
 /// The stability map as a polar plot (`-stability-map`).
 #[derive(Debug, clap::Args)]
 struct TiltArgs {
-    /// Vehicle file (TOML; see vehicles/README.md).
+    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
     #[arg(long)]
     vehicle: PathBuf,
-    /// Step between headings, degrees, in (0, 90].
+    /// Step between headings, degrees, from 0.1 to 90 (at most 3600 headings).
     #[arg(long, default_value_t = 2.0)]
     heading_step: f64,
     #[command(flatten)]
@@ -178,7 +178,8 @@ fn run_circle(a: &CircleArgs) -> Result<Vec<PathBuf>> {
 
 fn run_tilt(a: &TiltArgs) -> Result<Vec<PathBuf>> {
     let file = vehicle_io::load(&a.vehicle)?;
-    let series = map_series(&file.name, &file.vehicle, a.heading_step)?;
+    let series = map_series(&file.name, &file.vehicle, a.heading_step)
+        .map_err(|e| vehicle_io::explain(&a.vehicle, &file, "stability map", e))?;
     let fig = StabilityMap::new(format!("{}: stability map", file.name), vec![series])?;
     write_figure(
         &a.out.out_dir,
@@ -200,17 +201,31 @@ pub fn index_name(index: Index) -> &'static str {
 /// Each slope in [0, 90) degrees.
 pub fn check_slopes(slopes_deg: &[f64], flag: &str) -> Result<()> {
     if let Some(bad) = slopes_deg.iter().find(|s| !(0.0..90.0).contains(*s)) {
-        bail!("{flag} {bad}: each slope must be at least 0 and below 90 degrees");
+        bail!(
+            "{flag} {}: each slope must be at least 0 and below 90 degrees",
+            crate::output::shown(*bad)
+        );
+    }
+    Ok(())
+}
+
+/// Smallest step of angular position or heading in a figure, degrees:
+/// 3600 steps a turn, finer than any figure shows.
+pub const MIN_FIGURE_STEP_DEG: f64 = 0.1;
+
+/// A step of angular position or heading in a figure, degrees, in
+/// [`MIN_FIGURE_STEP_DEG`, 90].
+fn check_figure_step(step_deg: f64, flag: &str) -> Result<()> {
+    if !(step_deg >= MIN_FIGURE_STEP_DEG && step_deg <= 90.0) {
+        bail!("{flag} {}: the step must be at least {MIN_FIGURE_STEP_DEG} and at most 90 degrees (at most 3600 steps a turn)", crate::output::shown(step_deg));
     }
     Ok(())
 }
 
 /// 0 to 360 degrees inclusive in steps of `step_deg`, which must divide a
-/// quarter turn reasonably: in (0, 90].
+/// quarter turn reasonably: in [0.1, 90].
 pub fn full_turn(step_deg: f64, flag: &str) -> Result<Vec<f64>> {
-    if !(step_deg > 0.0 && step_deg <= 90.0) {
-        bail!("{flag} {step_deg}: the step must be above 0 and at most 90 degrees");
-    }
+    check_figure_step(step_deg, flag)?;
     let mut v = Sweep {
         start: 0.0,
         end: 360.0,
@@ -240,9 +255,7 @@ impl Study {
     /// With `Index::Paper` the stance is the one the publication's
     /// construction uses (its articulation), as in `tipover circle`.
     pub fn new(vehicle: &Vehicle, radius_m: f64, index: Index) -> Result<Self> {
-        if !(radius_m.is_finite() && radius_m > 0.0) {
-            bail!("--radius {radius_m}: the radius must be a positive number of metres");
-        }
+        crate::commands::circle::check_radius(radius_m)?;
         Ok(match index {
             Index::Physical => Study {
                 physical: CircleSetup::new(vehicle, radius_m)?,
@@ -346,9 +359,7 @@ impl Study {
 
 /// The stability map of `vehicle` standing straight, every `step_deg` of heading.
 pub fn map_series(name: &str, vehicle: &Vehicle, step_deg: f64) -> Result<MapSeries> {
-    if !(step_deg > 0.0 && step_deg <= 90.0) {
-        bail!("--heading-step {step_deg}: the step must be above 0 and at most 90 degrees");
-    }
+    check_figure_step(step_deg, "--heading-step")?;
     let stance = vehicle.stance_straight();
     let n = (360.0 / step_deg - 1e-9).ceil() as usize;
     let headings: Vec<f64> = (0..n).map(|i| (i as f64 * step_deg).to_radians()).collect();

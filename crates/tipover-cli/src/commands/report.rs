@@ -9,7 +9,7 @@ use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use tipover::file::VehicleFile;
 use tipover::stability;
 use tipover::vehicle::Vehicle;
@@ -31,15 +31,15 @@ use crate::vehicle_io;
 /// with their differences. Angles in degrees, lengths in metres.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Vehicle file (TOML; see vehicles/README.md).
+    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
     #[arg(long)]
     vehicle: PathBuf,
-    /// A second vehicle file, shown beside the first with the differences.
+    /// A second vehicle file (at most 1 MiB), shown beside the first with the differences.
     #[arg(long)]
     compare: Option<PathBuf>,
     /// Radius of the circle study, metres. Default: 5 m (the publication's),
     /// or 1.25 times the largest minimum turning radius, rounded up to 0.5 m,
-    /// where a vehicle cannot turn on 5 m.
+    /// where a vehicle cannot turn on 5 m. At most 10000 m.
     #[arg(long)]
     radius: Option<f64>,
     /// The HTML file to write.
@@ -86,10 +86,10 @@ pub fn run(args: &Args) -> Result<()> {
         files.push((other.clone(), vehicle_io::load(other)?));
     }
     let radius_m = match args.radius {
-        Some(r) if !(r.is_finite() && r > 0.0) => {
-            bail!("--radius {r}: the radius must be a positive number of metres")
+        Some(r) => {
+            crate::commands::circle::check_radius(r)?;
+            r
         }
-        Some(r) => r,
         None => default_radius(files.iter().map(|(_, f)| &f.vehicle)),
     };
     let mut progress = Progress::stderr("report", files.len() as u64);
@@ -97,14 +97,17 @@ pub fn run(args: &Args) -> Result<()> {
     for (path, file) in &files {
         assessed.push(
             assess(path, file, radius_m)
-                .with_context(|| format!("assessing {}", path.display()))?,
+                .map_err(|e| vehicle_io::explain(path, file, "assessing", e))?,
         );
         progress.advance(1);
     }
     progress.finish();
     let series = files
         .iter()
-        .map(|(_, f)| plot::map_series(&f.name, &f.vehicle, 2.0))
+        .map(|(p, f)| {
+            plot::map_series(&f.name, &f.vehicle, 2.0)
+                .map_err(|e| vehicle_io::explain(p, f, "stability map", e))
+        })
         .collect::<Result<Vec<_>>>()?;
     let map = StabilityMap::new("Stability map: static overturn angle by heading", series)?;
     let html = page(&assessed, &map, radius_m)?;

@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use serde::Serialize;
 use tipover::overturn::{map_minima, static_overturn, Overturn};
 
@@ -24,13 +24,14 @@ use crate::vehicle_io;
 /// stops, axle_free_deg is the slope where the free-axle support gave way.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Vehicle file (TOML; see vehicles/README.md).
+    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
     #[arg(long)]
     vehicle: PathBuf,
-    /// Step between headings, degrees, in (0, 360].
+    /// Step between headings, degrees, from 0.1 to 360 (at most 3600 headings).
     #[arg(long, default_value_t = 5.0)]
     heading_step: f64,
-    /// Tyre-ground friction coefficient (dimensionless). With it, each heading
+    /// Tyre-ground friction coefficient (dimensionless), above 0 and at most
+    /// 10. With it, each heading
     /// also says which comes first on a rising slope: sliding (at
     /// atan(friction), whatever the heading) or overturning.
     #[arg(long)]
@@ -97,16 +98,15 @@ fn point(heading_deg: f64, o: Overturn, slide_deg: Option<f64>) -> Point {
     }
 }
 
+/// Smallest step between headings, degrees: 3600 headings a turn.
+pub const MIN_HEADING_STEP_DEG: f64 = 0.1;
+
 pub fn run(args: &Args) -> Result<()> {
     let step = args.heading_step;
-    if !(step > 0.0 && step <= 360.0) {
-        bail!("--heading-step {step}: the step must be above 0 and at most 360 degrees");
+    if !(step >= MIN_HEADING_STEP_DEG && step <= 360.0) {
+        bail!("--heading-step {}: the step must be at least {MIN_HEADING_STEP_DEG} and at most 360 degrees (at most 3600 headings)", crate::output::shown(step));
     }
-    if let Some(mu) = args.friction {
-        if !(mu.is_finite() && mu > 0.0) {
-            bail!("--friction {mu}: the friction coefficient must be a positive number");
-        }
-    }
+    crate::commands::circle::check_friction(args.friction)?;
     let slide_deg = args.friction.map(|mu| mu.atan().to_degrees());
     let file = vehicle_io::load(&args.vehicle)?;
     let stance = file.vehicle.stance_straight();
@@ -117,8 +117,9 @@ pub fn run(args: &Args) -> Result<()> {
             static_overturn(&stance, h.to_radians()).map(|o| point(h, o, slide_deg))
         })
         .collect::<Result<Vec<_>, _>>()
-        .with_context(|| format!("stability map of {}", args.vehicle.display()))?;
-    let m = map_minima(&stance)?;
+        .map_err(|e| vehicle_io::explain(&args.vehicle, &file, "stability map", e.into()))?;
+    let m = map_minima(&stance)
+        .map_err(|e| vehicle_io::explain(&args.vehicle, &file, "stability map minima", e.into()))?;
     let minima = Minima {
         lateral: Minimum {
             overturn_deg: m.lateral.angle_rad.to_degrees(),
