@@ -3,6 +3,7 @@
 mod beyond;
 mod closed_forms;
 mod common;
+mod finite_results;
 mod golden;
 mod input_limits;
 mod pivot;
