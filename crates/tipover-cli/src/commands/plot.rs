@@ -216,7 +216,7 @@ pub const MIN_FIGURE_STEP_DEG: f64 = 0.1;
 /// A step of angular position or heading in a figure, degrees, in
 /// [`MIN_FIGURE_STEP_DEG`, 90].
 fn check_figure_step(step_deg: f64, flag: &str) -> Result<()> {
-    if !(step_deg >= MIN_FIGURE_STEP_DEG && step_deg <= 90.0) {
+    if !(MIN_FIGURE_STEP_DEG..=90.0).contains(&step_deg) {
         bail!("{flag} {}: the step must be at least {MIN_FIGURE_STEP_DEG} and at most 90 degrees (at most 3600 steps a turn)", crate::output::shown(step_deg));
     }
     Ok(())

@@ -103,7 +103,7 @@ pub const MIN_HEADING_STEP_DEG: f64 = 0.1;
 
 pub fn run(args: &Args) -> Result<()> {
     let step = args.heading_step;
-    if !(step >= MIN_HEADING_STEP_DEG && step <= 360.0) {
+    if !(MIN_HEADING_STEP_DEG..=360.0).contains(&step) {
         bail!("--heading-step {}: the step must be at least {MIN_HEADING_STEP_DEG} and at most 360 degrees (at most 3600 headings)", crate::output::shown(step));
     }
     crate::commands::circle::check_friction(args.friction)?;
