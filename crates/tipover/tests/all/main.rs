@@ -3,7 +3,9 @@
 mod beyond;
 mod closed_forms;
 mod common;
+mod finite_results;
 mod golden;
+mod input_limits;
 mod pivot;
 mod pivot_phase;
 mod properties;
