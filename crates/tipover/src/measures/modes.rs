@@ -165,27 +165,54 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
             continue;
         }
         let (basis, count) = null_space(&rows_of(keep), dof, NULL_TOL);
-        if count != nfree + 1 {
+        if count <= nfree || count > nfree + 3 {
             continue;
         }
-        // The direction beyond the free motions.
-        let mut u: Vec7 = [0.0; N];
-        let mut best = 0.0;
+        // The motions beyond the free ones; where several remain (a tip
+        // that also lets the vehicle roll), the one that turns most.
+        let mut sub = [[0.0; N]; 4];
+        let mut k = 0;
         for b in &basis[..count] {
             let mut v = *b;
-            for f in &free[..nfree] {
+            for f in free[..nfree].iter().chain(sub[..k].iter()) {
                 let d = dot(&v, f);
                 for (x, y) in v.iter_mut().zip(f) {
                     *x -= d * y;
                 }
             }
-            let norm = dot(&v, &v);
-            if norm > best {
-                best = norm;
-                u = v;
+            let norm = libm::sqrt(dot(&v, &v));
+            if norm > 1e-6 && k < 4 {
+                for x in v.iter_mut() {
+                    *x /= norm;
+                }
+                sub[k] = v;
+                k += 1;
             }
         }
-        if best < 1e-12 {
+        if k == 0 {
+            continue;
+        }
+        let mut u: Vec7 = sub[0];
+        if k > 1 {
+            let mut rg: Mat7 = [[0.0; N]; N];
+            for i in 0..k {
+                for j in 0..k {
+                    // Tipping turns about axes in the ground's plane (and the joint).
+                    rg[i][j] = [3, 4, 6].iter().map(|&r| sub[i][r] * sub[j][r]).sum();
+                }
+            }
+            let (vals, vecs) = crate::mechanics::linalg::eigen_sym(&rg, k);
+            let top = (0..k)
+                .max_by(|&a, &b| vals[a].total_cmp(&vals[b]))
+                .unwrap_or(0);
+            u = [0.0; N];
+            for i in 0..k {
+                for (x, y) in u.iter_mut().zip(sub[i]) {
+                    *x += vecs[top][i] * y;
+                }
+            }
+        }
+        if [3, 4, 6].iter().map(|&r| u[r] * u[r]).sum::<f64>() < 1e-12 {
             continue;
         }
         // The released loaded ends must lift.
@@ -237,7 +264,9 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
         v /= mtot;
         omega /= mtot;
         let g0v = g0.dot(v);
-        if !(g0v < 0.0) || v.length() < 1e-12 {
+        // A mode that does not raise the centre of gravity under the
+        // normal part of gravity is no tipping (a yaw, a roll along).
+        if !(g0v < -1e-6 * g0.length() * v.length()) {
             continue;
         }
         let vh = v.normalize();
