@@ -11,7 +11,9 @@ use crate::math::{cos, sin};
 use glam::DVec3;
 
 use crate::energy::EnergyMargin;
-use crate::loads::{wheel_loads, LoadError, WheelLoads};
+use crate::measures::evaluator::{Evaluator, EvaluatorError};
+use crate::measures::loads::{LoadError, WheelLoads};
+use crate::mechanics::ContactSpec;
 use crate::stability::{Stability, StabilityError, Support};
 use crate::stance::{Frame2, Pose, Stance};
 use crate::vehicle::{KinematicsError, Steered, Steering, Vehicle};
@@ -23,12 +25,12 @@ pub struct CircleSetup {
     radius_m: f64,
     steering: Steering,
     steered: Steered,
-    /// The support in the rear body's frame (rear axle centre, x forward):
-    /// the stance is rigid, so only gravity's direction in that frame changes
-    /// round the circle.
+    /// The vehicle in the rear body's frame (rear axle centre, x forward):
+    /// its steering is fixed, so only gravity's direction in that frame
+    /// changes round the circle.
+    evaluator: Evaluator,
+    /// The rigid geometry's support in that frame.
     support: Support,
-    /// The stance in that frame.
-    body: Stance,
 }
 
 /// How the reference point (the rear axle centre) moves along the circle.
@@ -63,6 +65,9 @@ pub enum CircleError {
     /// The stance has no stability measures.
     #[error(transparent)]
     Stability(#[from] StabilityError),
+    /// The vehicle could not be set up for the statics core.
+    #[error(transparent)]
+    Evaluator(#[from] EvaluatorError),
 }
 
 impl CircleSetup {
@@ -85,22 +90,35 @@ impl CircleSetup {
         radius_m: f64,
         steering: Steering,
     ) -> Result<Self, CircleError> {
+        Self::with_contacts(vehicle, radius_m, steering, &ContactSpec::defaults(vehicle))
+    }
+
+    /// The vehicle on a circle of radius `radius_m` with `steering` and its
+    /// contacts (tangential conditions, tyre stiffness) as `contacts` says.
+    pub fn with_contacts(
+        vehicle: &Vehicle,
+        radius_m: f64,
+        steering: Steering,
+        contacts: &ContactSpec,
+    ) -> Result<Self, CircleError> {
         if !(radius_m > 0.0 && radius_m.is_finite()) {
             return Err(KinematicsError::RadiusNotFinite { radius_m }.into());
         }
         let steered = Steered::new(vehicle, steering)?;
-        let body = steered.stance_in(Frame2 {
-            origin: glam::DVec2::ZERO,
-            x: glam::DVec2::X,
-        });
+        let evaluator = Evaluator::new(vehicle, steering, contacts)?;
         Ok(Self {
             vehicle: *vehicle,
             radius_m,
             steering,
             steered,
-            support: Support::new(&body)?,
-            body,
+            support: Support::new(evaluator.stance())?,
+            evaluator,
         })
+    }
+
+    /// The vehicle as the statics core evaluates it, in the rear body's frame.
+    pub fn evaluator(&self) -> &Evaluator {
+        &self.evaluator
     }
 
     /// The vehicle.
@@ -145,15 +163,17 @@ impl CircleSetup {
         Ok(self.steered.stance_in(frame))
     }
 
-    /// The support polygon and centre of gravity in the rear body's frame.
+    /// The rigid geometry's support polygon and centre of gravity in the
+    /// rear body's frame (the closed forms of a rigid vehicle; a vehicle
+    /// with joints, springs or liquid is evaluated by [`Self::evaluator`]).
     pub fn support(&self) -> &Support {
         &self.support
     }
 
     /// Physical-mode stability, standing still (quasi-static), at angular
-    /// position `phi_rad` on slope `slope_rad`. The same as
-    /// [`crate::stability::evaluate`] of [`Self::stance_at`] under the plane's
-    /// gravity, computed in the body frame.
+    /// position `phi_rad` on slope `slope_rad`, computed in the body frame;
+    /// for a rigid vehicle the same as [`crate::stability::evaluate`] of
+    /// [`Self::stance_at`] under the plane's gravity.
     pub fn evaluate(&self, slope_rad: f64, phi_rad: f64) -> Result<Stability, CircleError> {
         self.evaluate_moving(slope_rad, phi_rad, Motion::STILL)
     }
@@ -180,7 +200,7 @@ impl CircleSetup {
         motion: Motion,
     ) -> Result<Stability, CircleError> {
         let (g_body, frame) = self.effective_gravity(slope_rad, phi_rad, motion)?;
-        let mut result = self.support.evaluate(g_body)?;
+        let mut result = self.evaluator.evaluate(g_body)?;
         let p = result.projected_cg_m;
         result.projected_cg_m = frame.point(p.x, p.y);
         Ok(result)
@@ -230,28 +250,22 @@ impl CircleSetup {
             .map(|(g, _)| g)
     }
 
-    /// The vehicle in the rear body's frame (rear axle centre, x forward).
+    /// The vehicle's rigid geometry in the rear body's frame (rear axle
+    /// centre, x forward).
     pub fn body_stance(&self) -> Stance {
-        self.body
+        *self.evaluator.stance()
     }
 
-    /// Static wheel loads at a point of the circle (see [`crate::loads`]),
-    /// with tyre stiffnesses `stiffness_n_m` (rear left, rear right, front
-    /// left, front right).
+    /// Wheel loads at a point of the circle, from the statics core's
+    /// equilibrium (see [`crate::measures::loads`]).
     pub fn wheel_loads(
         &self,
         slope_rad: f64,
         phi_rad: f64,
         motion: Motion,
-        stiffness_n_m: [f64; 4],
     ) -> Result<Result<WheelLoads, LoadError>, CircleError> {
         let (g, _) = self.effective_gravity(slope_rad, phi_rad, motion)?;
-        Ok(wheel_loads(
-            &self.body,
-            g,
-            self.vehicle.mass_kg(),
-            stiffness_n_m,
-        ))
+        Ok(self.evaluator.wheel_loads(g))
     }
 
     /// Energy stability margin at a point of the circle (see [`crate::energy`]).
@@ -262,6 +276,6 @@ impl CircleSetup {
         motion: Motion,
     ) -> Result<EnergyMargin, CircleError> {
         let (g, _) = self.effective_gravity(slope_rad, phi_rad, motion)?;
-        Ok(self.support.energy_margin(g)?)
+        Ok(self.evaluator.energy_margin(g)?)
     }
 }

@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 
-use crate::stability::{project, StabilityError, Support};
+use crate::stability::{StabilityError, Support};
 
 /// Energy stability margin, m: the smallest rise over each class of axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -21,7 +21,7 @@ pub struct EnergyMargin {
 /// `up`: the radius times the upward component across the axis, less the
 /// present height above the axis. Negative past the axis.
 #[inline]
-fn rise_m(r: DVec3, u: DVec3, up: DVec3) -> f64 {
+pub(crate) fn rise_m(r: DVec3, u: DVec3, up: DVec3) -> f64 {
     let r_perp = r - u * r.dot(u);
     let up_perp = up - u * up.dot(u);
     let h = r_perp.dot(up_perp);
@@ -30,17 +30,13 @@ fn rise_m(r: DVec3, u: DVec3, up: DVec3) -> f64 {
 
 impl Support {
     /// The energy stability margin under the effective gravity `gravity_m_s2`
-    /// (stance frame), over the support's axes: the ground edges and, with a
-    /// free pivoting axle, the axes through the pivot. Where the projection
+    /// (stance frame), over the support polygon's edges. Where the projection
     /// is already outside an axis the margin for it is reported as minus the
     /// drop that has happened, so the value crosses zero with the index.
     pub fn energy_margin(&self, gravity_m_s2: DVec3) -> Result<EnergyMargin, StabilityError> {
         let g = gravity_m_s2;
         if !(g.is_finite() && g.length_squared() > 0.0) {
             return Err(StabilityError::NotFinite("effective gravity"));
-        }
-        if let Some(settled) = self.settled(g)? {
-            return settled.energy_margin(g);
         }
         let up = -g.normalize();
         let cg = self.cg_m();
@@ -62,14 +58,6 @@ impl Support {
                 DVec3::new(d.x, d.y, 0.0),
                 e.edge.distance_m(p) >= 0.0,
             );
-        }
-        if let Some(pivot) = self.pivot() {
-            for ax in pivot.axes() {
-                // Each part rises about its own axes.
-                let inside = ax.distance_m(project(ax.cg, g), g) >= 0.0;
-                let e = rise_m(ax.cg - ax.a, (ax.b - ax.a).normalize(), up);
-                roll = roll.min(if inside { e } else { -e });
-            }
         }
         Ok(EnergyMargin {
             roll_m: roll,

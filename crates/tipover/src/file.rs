@@ -13,6 +13,8 @@ use std::string::{String, ToString};
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::mechanics::{ContactSpec, Wheels};
+
 use crate::vehicle::{
     AddedMass, AddedMassError, ArticulatedSpec, AxleSpec, Body, CgSpec, ConventionalSpec,
     FrontAxleSpec, HalfSpec, PivotSpec, TankShape, TankSpec, Vehicle, VehicleError,
@@ -35,9 +37,10 @@ pub struct VehicleFile {
     pub added_masses: Vec<NamedMass>,
     /// The `[[tank]]` entries, in file order.
     pub tanks: Vec<NamedTank>,
-    /// Tyre vertical stiffness per wheel (rear left, rear right, front left,
-    /// front right), N/m; equal when the file gives none.
-    pub tyre_stiffness_n_m: [f64; 4],
+    /// How the tyres meet the ground: each axle's `wheels` (braked,
+    /// rolling, differential; defaults by kind) and the tyres' radial
+    /// stiffness (rigid when the file gives none).
+    pub contacts: ContactSpec,
 }
 
 /// A tank with its name from the file.
@@ -124,7 +127,23 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
                     ),
                 ],
             )?;
-            finish(text, f.name, f.source, bare, &f.mass, &f.tank, stiffness)
+            let defaults = ContactSpec::defaults(&bare);
+            let contacts = ContactSpec {
+                rear: wheels(
+                    text,
+                    "rear_axle.wheels",
+                    f.rear_axle.wheels.as_ref(),
+                    defaults.rear,
+                )?,
+                front: wheels(
+                    text,
+                    "front_axle.wheels",
+                    f.front_axle.wheels.as_ref(),
+                    defaults.front,
+                )?,
+                stiffness_n_m: stiffness,
+            };
+            finish(text, f.name, f.source, bare, &f.mass, &f.tank, contacts)
         }
         "articulated" => {
             let f: ArticulatedFile = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
@@ -143,7 +162,18 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
                     ),
                 ],
             )?;
-            finish(text, f.name, f.source, bare, &f.mass, &f.tank, stiffness)
+            let defaults = ContactSpec::defaults(&bare);
+            let contacts = ContactSpec {
+                rear: wheels(text, "rear.wheels", f.rear.wheels.as_ref(), defaults.rear)?,
+                front: wheels(
+                    text,
+                    "front.wheels",
+                    f.front.wheels.as_ref(),
+                    defaults.front,
+                )?,
+                stiffness_n_m: stiffness,
+            };
+            finish(text, f.name, f.source, bare, &f.mass, &f.tank, contacts)
         }
         other => Err(located(
             text,
@@ -162,7 +192,7 @@ fn finish(
     bare: Vehicle,
     masses: &[MassFile],
     tanks: &[TankFile],
-    tyre_stiffness_n_m: [f64; 4],
+    contacts: ContactSpec,
 ) -> Result<VehicleFile, FileError> {
     let mut added = Vec::with_capacity(masses.len());
     for (i, m) in masses.iter().enumerate() {
@@ -287,15 +317,42 @@ fn finish(
         bare,
         added_masses: added,
         tanks: named_tanks,
-        tyre_stiffness_n_m,
+        contacts,
     })
 }
 
-/// Tyre vertical stiffness per wheel (rear left, rear right, front left,
+/// An axle's `wheels` field: `"braked"`, `"rolling"` or `"differential"`.
+fn wheels(
+    text: &str,
+    field: &str,
+    value: Option<&Spanned<String>>,
+    default: Wheels,
+) -> Result<Wheels, FileError> {
+    let Some(v) = value else {
+        return Ok(default);
+    };
+    match v.get_ref().as_str() {
+        "braked" => Ok(Wheels::Braked),
+        "rolling" => Ok(Wheels::Rolling),
+        "differential" => Ok(Wheels::Differential),
+        other => Err(located(
+            text,
+            Some(v.span()),
+            Some(field),
+            format!(
+                "`{field}` = \"{other}\": it must be \"braked\", \"rolling\" or \"differential\""
+            ),
+        )),
+    }
+}
+
+/// Tyre radial stiffness per wheel (rear left, rear right, front left,
 /// front right), N/m, from the optional per-axle fields: an axle without one
-/// takes the other's; with neither, all tyres are equal (1 N/m stands for
-/// any equal value: the loads depend only on the ratios).
-fn tyre_stiffness(text: &str, axles: [(&str, Option<&Num>); 2]) -> Result<[f64; 4], FileError> {
+/// takes the other's; with neither, the contacts are rigid.
+fn tyre_stiffness(
+    text: &str,
+    axles: [(&str, Option<&Num>); 2],
+) -> Result<[Option<f64>; 4], FileError> {
     let mut k = [None, None];
     for (slot, (field, value)) in k.iter_mut().zip(axles) {
         if let Some(v) = value {
@@ -322,10 +379,10 @@ fn tyre_stiffness(text: &str, axles: [(&str, Option<&Num>); 2]) -> Result<[f64; 
         }
     }
     let (rear, front) = match k {
-        [Some(r), Some(f)] => (r, f),
-        [Some(r), None] => (r, r),
-        [None, Some(f)] => (f, f),
-        [None, None] => (1.0, 1.0),
+        [Some(r), Some(f)] => (Some(r), Some(f)),
+        [Some(r), None] => (Some(r), Some(r)),
+        [None, Some(f)] => (Some(f), Some(f)),
+        [None, None] => (None, None),
     };
     Ok([rear, rear, front, front])
 }
@@ -455,6 +512,7 @@ struct AxleFile {
     kingpin_offset_m: Option<Num>,
     pivot: Option<PivotFile>,
     tyre_stiffness_n_m: Option<Num>,
+    wheels: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -511,6 +569,7 @@ struct RearAxleFile {
     track_m: Num,
     tyre_width_m: Num,
     tyre_stiffness_n_m: Option<Num>,
+    wheels: Option<Spanned<String>>,
 }
 
 impl ConventionalFile {
@@ -563,6 +622,7 @@ struct HalfFile {
     track_m: Num,
     tyre_width_m: Num,
     tyre_stiffness_n_m: Option<Num>,
+    wheels: Option<Spanned<String>>,
     cg: CgFile,
 }
 

@@ -44,7 +44,6 @@ pub mod energy;
 #[cfg(feature = "file")]
 pub mod file;
 pub mod ground;
-pub mod loads;
 mod math;
 pub mod mazzetto2013;
 pub mod measures;
@@ -52,7 +51,6 @@ pub mod mechanics;
 pub mod monitor;
 pub mod overturn;
 pub mod paper_index;
-mod pivot;
 pub mod scenarios;
 pub mod stability;
 pub mod stance;

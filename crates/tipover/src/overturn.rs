@@ -7,15 +7,14 @@
 //! axis, anticlockwise seen from above: 0 nose uphill, 90 degrees with the
 //! left side facing downhill, 180 nose downhill, 270 right side downhill.
 //!
-//! With a pivoting front axle the overturn has up to two phases: the axle
-//! free (the body tips about a rear-contact-to-pivot axis), then, with stops,
-//! body and axle rigid against the stop. The result is the slope at which the
-//! vehicle finally goes over, with the first phase's slope beside it.
+//! These are the closed forms of a rigid vehicle on rigid contacts (SPEC
+//! section 6); a vehicle with joints, tyre springs or liquid goes over as
+//! the statics core's continuation says ([`crate::scenarios::tilt`]).
 
 use glam::DVec2;
 
 use crate::math::{atan, atan2, perp, unit, wrap_tau};
-use crate::stability::{EdgeSide, GroundEdges, RollPart, StabilityError, Support};
+use crate::stability::{EdgeSide, GroundEdges, StabilityError, Support};
 use crate::stance::Stance;
 
 /// Where and how a vehicle tips over.
@@ -23,16 +22,8 @@ use crate::stance::Stance;
 pub struct Overturn {
     /// Slope of the plane at which it tips over, rad.
     pub angle_rad: f64,
-    /// The edge it finally tips about.
+    /// The edge it tips about.
     pub edge: EdgeSide,
-    /// With a pivoting axle that has stops, when the free-axle support gave
-    /// way first (the body rolled onto the stop): that slope, rad. `None` for
-    /// a rigid vehicle, an axle without stops, or a tip about the front or
-    /// rear edge.
-    pub axle_free_rad: Option<f64>,
-    /// With a roll joint, the part that tips first (an articulated tractor's
-    /// front or rear half); the whole vehicle otherwise.
-    pub part: RollPart,
 }
 
 /// The lowest points of the stability map, with their headings.
@@ -58,9 +49,8 @@ const ACROSS_SLOPE: f64 = 1e-12;
 /// On a plane of slope alpha the projection moves downhill by h tan(alpha),
 /// so ground edge i is reached at tan(alpha_i) = d_i / (h k_i), where d_i is
 /// the inward distance of the centre of gravity's foot and k_i the component
-/// of the downhill direction along the edge's outward normal. An axis through
-/// a raised pivot is reached when it, the centre of gravity and gravity are
-/// coplanar. The vehicle tips at the smallest alpha_i.
+/// of the downhill direction along the edge's outward normal. The vehicle
+/// tips at the smallest alpha_i.
 pub fn static_overturn(
     stance: &Stance,
     heading_from_uphill_rad: f64,
@@ -76,119 +66,12 @@ pub fn support_overturn(
     if !heading_from_uphill_rad.is_finite() {
         return Err(StabilityError::NotFinite("heading"));
     }
-    if support.has_liquid() {
-        return settled_overturn(support, heading_from_uphill_rad);
-    }
     let uphill = turn(support.longitudinal(), -heading_from_uphill_rad);
-    let mut best = ground_overturn(support.ground(), uphill).map(|(t, e)| (t, e, None));
-    if let Some(pivot) = support.pivot() {
-        for (i, ax) in pivot.axes().iter().enumerate() {
-            if let Some(t) = ax.overturn_tan(-uphill) {
-                if best.is_none_or(|(bt, _, _)| t < bt) {
-                    best = Some((t, ax.side, Some(i)));
-                }
-            }
-        }
-    }
-    let (t, edge, axis) = best.ok_or(StabilityError::NoEdgeOfClass("downhill"))?;
-    let part = match (axis, support.pivot()) {
-        (Some(i), Some(p)) => p.axes()[i].part,
-        _ => RollPart::Whole,
-    };
-    let free = Overturn {
+    let (t, edge) = ground_overturn(support.ground(), uphill)
+        .ok_or(StabilityError::NoEdgeOfClass("downhill"))?;
+    Ok(Overturn {
         angle_rad: atan(t),
         edge,
-        axle_free_rad: None,
-        part,
-    };
-    let (Some(i), Some(stops)) = (axis, support.pivot().and_then(|p| p.stops.as_ref())) else {
-        return Ok(free);
-    };
-    // The body rolls onto the stop; the vehicle goes over when the rigid
-    // configuration there gives way too, at the same heading.
-    let second = stops[i]
-        .ground
-        .as_ref()
-        .and_then(|g| ground_overturn(g, turn(DVec2::X, -heading_from_uphill_rad)));
-    Ok(match second {
-        Some((t2, edge2)) if atan(t2) > free.angle_rad => Overturn {
-            angle_rad: atan(t2),
-            edge: edge2,
-            axle_free_rad: Some(free.angle_rad),
-            part,
-        },
-        _ => Overturn {
-            axle_free_rad: Some(free.angle_rad),
-            ..free
-        },
-    })
-}
-
-/// Slope steps of the scan for a vehicle whose centre of gravity moves with
-/// the slope (liquid in tanks), rad: a quarter degree, then bisection.
-const SETTLED_SCAN_STEP_RAD: f64 = 0.25 * core::f64::consts::PI / 180.0;
-const SETTLED_BISECTIONS: usize = 40;
-
-/// Overturn angle with the liquid settling as the slope rises: the smallest
-/// slope at which the index of the support in force reaches zero, found by a
-/// scan and bisection (the centre of gravity has no closed form then).
-fn settled_overturn(
-    support: &Support,
-    heading_from_uphill_rad: f64,
-) -> Result<Overturn, StabilityError> {
-    let downhill = -turn(support.longitudinal(), -heading_from_uphill_rad);
-    let g_at = |slope: f64| {
-        let (s, c) = libm::sincos(slope);
-        let g = crate::STANDARD_GRAVITY_M_S2;
-        glam::DVec3::new(downhill.x * g * s, downhill.y * g * s, -g * c)
-    };
-    let min_si = |slope: f64| -> Result<(f64, EdgeSide), StabilityError> {
-        let r = support.evaluate(g_at(slope))?;
-        Ok(if r.si_roll <= r.si_pitch {
-            (r.si_roll, r.roll_edge)
-        } else {
-            (r.si_pitch, r.pitch_edge)
-        })
-    };
-    let top = core::f64::consts::FRAC_PI_2 - SETTLED_SCAN_STEP_RAD;
-    let mut lo = 0.0;
-    let mut hi = None;
-    let mut a = SETTLED_SCAN_STEP_RAD;
-    while a < top {
-        // The liquid can leave the polygon while settling: that is tipping.
-        let tipped = match min_si(a) {
-            Ok((si, _)) => si < 0.0,
-            Err(StabilityError::CgOutsideSupport { .. }) => true,
-            Err(e) => return Err(e),
-        };
-        if tipped {
-            hi = Some(a);
-            break;
-        }
-        lo = a;
-        a += SETTLED_SCAN_STEP_RAD;
-    }
-    let Some(mut hi) = hi else {
-        return Err(StabilityError::NoEdgeOfClass("downhill"));
-    };
-    for _ in 0..SETTLED_BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        match min_si(mid) {
-            Ok((si, _)) if si >= 0.0 => lo = mid,
-            _ => hi = mid,
-        }
-    }
-    let r = support.evaluate(g_at(lo))?;
-    let (edge, part) = if r.si_roll <= r.si_pitch {
-        (r.roll_edge, r.roll_part)
-    } else {
-        (r.pitch_edge, RollPart::Whole)
-    };
-    Ok(Overturn {
-        angle_rad: 0.5 * (lo + hi),
-        edge,
-        axle_free_rad: None,
-        part,
     })
 }
 
@@ -214,8 +97,8 @@ fn ground_overturn(ground: &GroundEdges, uphill: DVec2) -> Option<(f64, EdgeSide
     best
 }
 
-/// Headings scanned for the minima of a map with a pivoting axle, and the
-/// golden-section refinement after the scan (rad).
+/// Headings scanned for the minima of a map the closed form does not give,
+/// and the golden-section refinement after the scan (rad).
 const MINIMA_SCAN_STEPS: usize = 720;
 const MINIMA_REFINE_TOL_RAD: f64 = 1e-9;
 
@@ -232,9 +115,6 @@ const MINIMA_REFINE_TOL_RAD: f64 = 1e-9;
 /// refinement around the lowest point of each class.
 pub fn map_minima(stance: &Stance) -> Result<MapMinima, StabilityError> {
     let support = Support::new(stance)?;
-    if support.pivot().is_some() || support.has_liquid() {
-        return numeric_minima(&support);
-    }
     let h = support.cg_m().z;
     let l = support.longitudinal();
     let mut lateral: Option<(f64, EdgeSide, DVec2)> = None;
@@ -263,8 +143,6 @@ pub fn map_minima(stance: &Stance) -> Result<MapMinima, StabilityError> {
     let at = |(d, edge, _): (f64, EdgeSide, DVec2)| Overturn {
         angle_rad: atan(d / h),
         edge,
-        axle_free_rad: None,
-        part: RollPart::Whole,
     };
     let exact = MapMinima {
         lateral: at(lat),

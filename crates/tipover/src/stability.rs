@@ -84,6 +84,34 @@ pub struct Stability {
 }
 
 impl Stability {
+    /// Measures given in parts (the statics core's modes): margins in rad.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn from_parts(
+        si_roll: f64,
+        si_pitch: f64,
+        roll_edge: EdgeSide,
+        pitch_edge: EdgeSide,
+        roll_margin_rad: f64,
+        pitch_margin_rad: f64,
+        projected_cg_m: DVec2,
+        phase: SupportPhase,
+        roll_part: RollPart,
+    ) -> Self {
+        let (rs, rc) = libm::sincos(roll_margin_rad);
+        let (ps, pc) = libm::sincos(pitch_margin_rad);
+        Self {
+            si_roll,
+            si_pitch,
+            roll_edge,
+            pitch_edge,
+            roll_margin: (rc, rs),
+            pitch_margin: (pc, ps),
+            projected_cg_m,
+            phase,
+            roll_part,
+        }
+    }
+
     /// Smallest tilt margin over the lateral edges, rad. Computed on demand
     /// (one atan2), so that a caller who needs only the indices does not pay.
     pub fn roll_margin_rad(&self) -> f64 {
@@ -133,6 +161,15 @@ pub enum StabilityError {
     /// The polygon has no edge of one class (lateral or front/rear).
     #[error("the support polygon has no {0} edge")]
     NoEdgeOfClass(&'static str),
+    /// No equilibrium under this gravity (statics core).
+    #[error("no equilibrium under this effective gravity: the vehicle {}", if *.rolls_away { "rolls away" } else { "tips over" })]
+    NoEquilibrium {
+        /// True when it rolls away rather than tipping.
+        rolls_away: bool,
+    },
+    /// A free joint held by friction alone.
+    #[error("the joint is held by friction alone (braked wheels on both sides of it): there is no friction-free answer")]
+    HeldByFriction,
 }
 
 /// SI_i and tilt margin for every edge, then the minima per class.
@@ -217,23 +254,9 @@ impl GroundEdges {
                 e.edge.distance_m(p),
                 e.d0_m,
                 e.side,
-                None,
                 margin_vectors(e.d0_m, h, gw, g.z),
             );
         }
-    }
-
-    /// Indices and margins of these edges alone under `g`.
-    pub(crate) fn evaluate(
-        &self,
-        g: DVec3,
-        phase: SupportPhase,
-    ) -> Result<Stability, StabilityError> {
-        check_gravity(g)?;
-        let p = project(self.cg_m, g);
-        let (mut roll, mut pitch) = (Best::new(), Best::new());
-        self.scan(p, g, &mut roll, &mut pitch);
-        finish(&roll, &pitch, p, phase)
     }
 }
 
@@ -260,35 +283,32 @@ impl RollPart {
     }
 }
 
-/// Which support is in force (SPEC section 9: a pivoting front axle or a
-/// roll joint; "axle" below stands for either).
+/// The state of the vehicle's joint in the equilibrium the measures come
+/// from (SPEC section 10: a pivoting front axle or a roll joint; "axle"
+/// stands for either).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SupportPhase {
-    /// A rigid chassis on four wheels (no pivot).
+    /// No joint, or the joint locked.
     Rigid,
-    /// The front axle free on its pivot: the rear contacts, the pivot and the
-    /// front axle line.
+    /// The joint free between its stops.
     AxleFree,
-    /// The front axle against its stop after the body rolled toward this side:
-    /// that side's rear wheel and both front wheels.
+    /// The joint against its stop, the body rolled toward this side.
     AxleAtStop(EdgeSide),
 }
 
-/// A stance's support with everything the indices need that does not depend
-/// on gravity: the support polygon, its edges classified, the centre of
-/// gravity's distances to them and, with a pivoting front axle, the tipping
-/// axes through the pivot and the configurations at the axle's stops. A
-/// stance moved rigidly on the plane keeps it, so a sweep or a monitor builds
-/// it once per steering state and evaluates it in the stance's own frame.
+/// A rigid stance's support with everything the indices need that does not
+/// depend on gravity: the support polygon, its edges classified and the
+/// centre of gravity's distances to them. This is the statics core's
+/// special case of one rigid body on rigid contacts on a plane, in closed
+/// form (SPEC sections 5-6); a stance moved rigidly on the plane keeps it,
+/// so a sweep or a monitor builds it once per steering state and evaluates
+/// it in the stance's own frame. Vehicles with joints, tyre springs or
+/// liquid are evaluated by [`crate::measures::evaluator::Evaluator`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Support {
     polygon: SupportPolygon,
     longitudinal: DVec2,
     ground: GroundEdges,
-    pivot: Option<crate::pivot::PivotSupport>,
-    /// With liquid in tanks, the stance: the centre of gravity then depends
-    /// on gravity, and the support is rebuilt for each evaluation.
-    liquid: Option<Stance>,
 }
 
 impl Support {
@@ -300,16 +320,7 @@ impl Support {
         if !(h.is_finite() && h > 0.0) {
             return Err(StabilityError::CgNotAboveGround { height_m: h });
         }
-        // With a free front axle the pair of axes through the pivot bounds the
-        // support as well. The four-wheel polygon's edges stay: body and axle
-        // can still tip together about them (the uphill front wheel lifting
-        // with the rear), which binds first when the pivot is so high that
-        // its axes lean far inward above the centre of gravity's section.
         let ground = GroundEdges::new(&polygon, stance.cg_m, stance.longitudinal, |_| true)?;
-        let pivot = match &stance.pivot {
-            Some(p) => Some(crate::pivot::PivotSupport::new(stance, p)?),
-            None => None,
-        };
         let lateral = ground.edges().iter().any(|e| e.side.is_lateral());
         let other = ground.edges().iter().any(|e| !e.side.is_lateral());
         if !(lateral && other) {
@@ -323,53 +334,17 @@ impl Support {
             polygon,
             longitudinal: stance.longitudinal,
             ground,
-            pivot,
-            liquid: stance.liquid.is_some().then_some(*stance),
         })
     }
 
-    /// The four-wheel support polygon (with a free pivot, the support in force
-    /// is narrower: see [`SupportPhase`]).
+    /// The support polygon.
     pub fn polygon(&self) -> &SupportPolygon {
         &self.polygon
     }
 
-    /// Centre of gravity, m, in the stance's frame (z its height); with
-    /// liquid in tanks, with the liquid at rest.
+    /// Centre of gravity, m, in the stance's frame (z its height).
     pub fn cg_m(&self) -> DVec3 {
         self.ground.cg_m
-    }
-
-    /// True when the centre of gravity depends on gravity (liquid in tanks).
-    pub fn has_liquid(&self) -> bool {
-        self.liquid.is_some()
-    }
-
-    /// Evaluation with the liquid settled first (kept out of the hot path).
-    #[cold]
-    #[inline(never)]
-    fn evaluate_settled(&self, g: DVec3) -> Result<Stability, StabilityError> {
-        match self.settled(g)? {
-            Some(settled) => settled.evaluate(g),
-            None => Err(StabilityError::NotFinite("liquid")),
-        }
-    }
-
-    /// With liquid in tanks: the support with the liquid settled under `g`
-    /// (free surface perpendicular to it). `None` without liquid.
-    pub fn settled(&self, g: DVec3) -> Result<Option<Support>, StabilityError> {
-        let Some(stance) = &self.liquid else {
-            return Ok(None);
-        };
-        let Some(liquid) = &stance.liquid else {
-            return Ok(None);
-        };
-        let moved = Stance {
-            cg_m: liquid.cg_m(g),
-            liquid: None,
-            ..*stance
-        };
-        Support::new(&moved).map(Some)
     }
 
     /// Unit vector along the vehicle's longitudinal axis, in the stance's frame.
@@ -381,38 +356,14 @@ impl Support {
         &self.ground
     }
 
-    pub(crate) fn pivot(&self) -> Option<&crate::pivot::PivotSupport> {
-        self.pivot.as_ref()
-    }
-
-    /// Indices and margins under `gravity_m_s2`, in the stance's frame, for the
-    /// support in force: with a pivoting axle, the free-axle support until the
-    /// projection crosses an axis through the pivot, then (with stops) the
-    /// configuration at the stop.
+    /// Indices and margins under `gravity_m_s2`, in the stance's frame.
     pub fn evaluate(&self, gravity_m_s2: DVec3) -> Result<Stability, StabilityError> {
         let g = gravity_m_s2;
         check_gravity(g)?;
-        if self.liquid.is_some() {
-            return self.evaluate_settled(g);
-        }
         let p = project(self.ground.cg_m, g);
         let (mut roll, mut pitch) = (Best::new(), Best::new());
         self.ground.scan(p, g, &mut roll, &mut pitch);
-        let Some(pivot) = &self.pivot else {
-            return finish(&roll, &pitch, p, SupportPhase::Rigid);
-        };
-        for (i, a) in pivot.axes().iter().enumerate() {
-            roll.parts[i] = a.part;
-        }
-        pivot.scan(g, &mut roll);
-        if roll.d < 0.0 {
-            if let Some(side) = roll.axis {
-                if let Some(r) = pivot.at_stop(side, g) {
-                    return r;
-                }
-            }
-        }
-        finish(&roll, &pitch, p, SupportPhase::AxleFree)
+        finish(&roll, &pitch, p, SupportPhase::Rigid)
     }
 }
 
@@ -452,7 +403,7 @@ fn finish(
         pitch_margin: (pitch.margin_dot, pitch.margin_cross),
         projected_cg_m: p,
         phase,
-        roll_part: roll.axis.map_or(RollPart::Whole, |i| roll.part_of(i)),
+        roll_part: RollPart::Whole,
     })
 }
 
@@ -510,10 +461,6 @@ pub(crate) struct Best {
     pub(crate) d: f64,
     d0: f64,
     side: Option<EdgeSide>,
-    /// Which axis through the joint gave the minimum, if one did.
-    pub(crate) axis: Option<usize>,
-    /// The part each axis through the joint belongs to.
-    pub(crate) parts: [RollPart; 4],
     margin_key: f64,
     margin_dot: f64,
     margin_cross: f64,
@@ -525,8 +472,6 @@ impl Best {
             d: 0.0,
             d0: 1.0,
             side: None,
-            axis: None,
-            parts: [RollPart::Whole; 4],
             margin_key: f64::INFINITY,
             margin_dot: 0.0,
             margin_cross: 0.0,
@@ -534,19 +479,11 @@ impl Best {
     }
 
     #[inline]
-    pub(crate) fn offer(
-        &mut self,
-        d: f64,
-        d0: f64,
-        side: EdgeSide,
-        axis: Option<usize>,
-        margin: (f64, f64),
-    ) {
+    pub(crate) fn offer(&mut self, d: f64, d0: f64, side: EdgeSide, margin: (f64, f64)) {
         if self.side.is_none() || d * self.d0 < self.d * d0 {
             self.d = d;
             self.d0 = d0;
             self.side = Some(side);
-            self.axis = axis;
         }
         let (dot, crs) = margin;
         let key = pseudo_angle(dot, crs);
@@ -555,10 +492,6 @@ impl Best {
             self.margin_dot = dot;
             self.margin_cross = crs;
         }
-    }
-
-    fn part_of(&self, axis: usize) -> RollPart {
-        self.parts.get(axis).copied().unwrap_or(RollPart::Whole)
     }
 
     pub(crate) fn si(&self) -> f64 {
@@ -588,8 +521,6 @@ mod tests {
             ],
             cg_m: DVec3::new(1.0, 0.0, h),
             longitudinal: DVec2::X,
-            pivot: None,
-            liquid: None,
         }
     }
 

@@ -51,7 +51,10 @@ impl Frame2 {
 }
 
 /// Tyre contacts, system centre of gravity and longitudinal axis of a vehicle
-/// placed on the plane, all in plane coordinates.
+/// placed on the plane, all in plane coordinates: the rigid geometry that
+/// the support polygon and the closed forms of SPEC sections 5-6 use. A
+/// vehicle's joints, tyre springs and liquid are the statics core's
+/// ([`crate::mechanics`]); with liquid, `cg_m` has the liquid at rest.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stance {
     /// Tyre contact segments: rear left, rear right, front left, front right.
@@ -62,39 +65,4 @@ pub struct Stance {
     /// axis of a conventional tractor, the chord from rear to front axle centre
     /// of an articulated one. Edges within 45 degrees of it are lateral.
     pub longitudinal: DVec2,
-    /// A front axle on a longitudinal pivot, if the vehicle has one.
-    pub pivot: Option<Pivot>,
-    /// Liquid in tanks, if any: its centre of gravity follows the effective
-    /// gravity, and `cg_m` is then the system's with the liquid at rest.
-    pub liquid: Option<crate::vehicle::Liquid>,
-}
-
-/// A longitudinal roll joint between the part on the rear wheels and the
-/// part on the front wheels (SPEC section 9), placed: a pivoting front axle
-/// (a massless front part) or an articulated tractor's oscillating joint.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Pivot {
-    /// A point of the joint axis: plane coordinates, `z` its height above
-    /// the plane, m.
-    pub point_m: DVec3,
-    /// Unit direction of the joint axis in the plane (the axis is parallel
-    /// to the ground).
-    pub axis: DVec2,
-    /// The stop: the largest roll of one part relative to the other either
-    /// way, rad; `None` for a joint free to any angle.
-    pub stop_rad: Option<f64>,
-    /// The part on the front wheels: its mass (0 for an axle) and centre of
-    /// gravity. The rear part carries the rest of the stance's mass.
-    pub front: Part,
-    /// The stance's total mass, kg.
-    pub total_mass_kg: f64,
-}
-
-/// A mass and its centre of gravity, plane coordinates.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Part {
-    /// Mass, kg.
-    pub mass_kg: f64,
-    /// Centre of gravity, m (`z` its height).
-    pub cg_m: DVec3,
 }

@@ -30,12 +30,20 @@ use crate::vehicle_io;
 /// refers to), energy_roll_m and
 /// energy_pitch_m (normalised energy stability margin: how far the centre
 /// of gravity must rise to tip, metres), ltr (lateral load transfer ratio,
-/// (right - left) / total, +-1 at lift-off), friction_demand (tangential over
-/// normal force: the tyres slide where it exceeds the friction coefficient),
+/// (right - left) / total, +-1 at lift-off), friction_demand (the friction
+/// coefficient the tyres need under their wheels' conditions, braked,
+/// rolling or differential: they slide where it exceeds the coefficient),
 /// failure (with --friction: none, slides, tips or slides+tips),
-/// load_rl_n ... load_fr_n (static wheel loads, newtons, equal tyre
-/// stiffness; empty for a pivoting axle or when tipping), and the steering used: steer_left_deg and steer_right_deg (front
-/// wheels, conventional) and articulation_deg (articulated), positive left.
+/// load_rl_n ... load_fr_n (wheel loads, newtons, from the equilibrium of
+/// the statics core: tyre springs as the vehicle file gives them, rigid
+/// contacts resolved as equal stiff springs; empty when tipping), and the
+/// steering used: steer_left_deg and steer_right_deg (front wheels,
+/// conventional) and articulation_deg (articulated), positive left. With a
+/// pivoting axle, an oscillating joint, tyre springs or liquid, every
+/// number comes from the statics core's equilibrium at that point; a point
+/// with no equilibrium (the vehicle tips or rolls away) or with no
+/// friction-free answer (a free joint between braked axles) is reported as
+/// failed on stderr, with the reason.
 ///
 /// Limits: at most 10000000 points (slopes times positions) in CSV, which is
 /// written as it is computed, and 100000 in JSON, which is written at the end.
@@ -245,7 +253,7 @@ pub fn phase_name(p: SupportPhase) -> &'static str {
 /// succeeded to `emit` as it is computed and each failure to `fail`.
 fn sweep(
     vehicle: &Vehicle,
-    stiffness: [f64; 4],
+    contacts: &tipover::mechanics::ContactSpec,
     args: &Args,
     mut emit: impl FnMut(&Row) -> Result<()>,
     mut fail: impl FnMut(Failure),
@@ -282,11 +290,19 @@ fn sweep(
         bail!("--speed and --accel apply to the physical index only; the publication's construction is quasi-static");
     }
     let (physical, paper) = match args.index {
-        Index::Physical => (CircleSetup::new(vehicle, radius_m)?, None),
+        Index::Physical => (
+            CircleSetup::with_contacts(
+                vehicle,
+                radius_m,
+                vehicle.steady_turn(radius_m)?,
+                contacts,
+            )?,
+            None,
+        ),
         Index::Paper => {
             let paper = PaperSetup::new(vehicle, radius_m)?;
             (
-                CircleSetup::with_steering(vehicle, radius_m, paper.steering())?,
+                CircleSetup::with_contacts(vehicle, radius_m, paper.steering(), contacts)?,
                 Some(paper),
             )
         }
@@ -308,15 +324,11 @@ fn sweep(
             match result {
                 Ok((si_roll, si_pitch, s)) => {
                     let energy = physical.energy_margin(slope, phi, motion).ok();
-                    // Tangential over normal effective gravity: what the tyres must grip.
-                    let demand = physical
-                        .effective_gravity_m_s2(slope, phi, motion)
-                        .ok()
-                        .map(|g| g.truncate().length() / -g.z);
                     let loads = physical
-                        .wheel_loads(slope, phi, motion, stiffness)
+                        .wheel_loads(slope, phi, motion)
                         .ok()
                         .and_then(Result::ok);
+                    let demand = loads.map(|l| l.friction_demand);
                     let row = Row {
                         slope_deg,
                         phi_deg,
@@ -428,7 +440,7 @@ pub fn run(args: &Args) -> Result<()> {
             };
             sweep(
                 &file.vehicle,
-                file.tyre_stiffness_n_m,
+                &file.contacts,
                 args,
                 |r| {
                     start(&mut out)?;
@@ -455,7 +467,7 @@ pub fn run(args: &Args) -> Result<()> {
             let mut failed = Vec::new();
             sweep(
                 &file.vehicle,
-                file.tyre_stiffness_n_m,
+                &file.contacts,
                 args,
                 |r| {
                     rows.push(*r);

@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
 use tipover::circle::CircleSetup;
-use tipover::overturn::{map_minima, static_overturn};
+use tipover::mechanics::ContactSpec;
+use tipover::overturn::MapMinima;
 use tipover::paper_index::PaperSetup;
 use tipover::stability::Stability;
 use tipover::vehicle::Vehicle;
@@ -178,7 +179,7 @@ fn run_circle(a: &CircleArgs) -> Result<Vec<PathBuf>> {
 
 fn run_tilt(a: &TiltArgs) -> Result<Vec<PathBuf>> {
     let file = vehicle_io::load(&a.vehicle)?;
-    let series = map_series(&file.name, &file.vehicle, a.heading_step)
+    let series = map_series(&file.name, &file.vehicle, &file.contacts, a.heading_step)
         .map_err(|e| vehicle_io::explain(&a.vehicle, &file, "stability map", e))?;
     let fig = StabilityMap::new(format!("{}: stability map", file.name), vec![series])?;
     write_figure(
@@ -357,18 +358,44 @@ impl Study {
     }
 }
 
-/// The stability map of `vehicle` standing straight, every `step_deg` of heading.
-pub fn map_series(name: &str, vehicle: &Vehicle, step_deg: f64) -> Result<MapSeries> {
+/// The stability map of `vehicle` standing straight, every `step_deg` of
+/// heading, on the statics core (the headings where it tips).
+pub fn map_series(
+    name: &str,
+    vehicle: &Vehicle,
+    contacts: &ContactSpec,
+    step_deg: f64,
+) -> Result<MapSeries> {
     check_figure_step(step_deg, "--heading-step")?;
-    let stance = vehicle.stance_straight();
     let n = (360.0 / step_deg - 1e-9).ceil() as usize;
-    let headings: Vec<f64> = (0..n).map(|i| (i as f64 * step_deg).to_radians()).collect();
-    let angles = headings
-        .iter()
-        .map(|h| static_overturn(&stance, *h).map(|o| o.angle_rad))
-        .collect::<Result<Vec<f64>, _>>()
+    let headings_deg: Vec<f64> = (0..n).map(|i| i as f64 * step_deg).collect();
+    let map = crate::commands::tilt::map(vehicle, contacts, &headings_deg, None)
         .with_context(|| format!("stability map of {name}"))?;
-    let minima = map_minima(&stance).with_context(|| format!("stability map of {name}"))?;
+    map_series_of(name, vehicle, contacts, &map)
+}
+
+/// The figure's series of a map already computed.
+pub fn map_series_of(
+    name: &str,
+    vehicle: &Vehicle,
+    contacts: &ContactSpec,
+    map: &[crate::commands::tilt::Point],
+) -> Result<MapSeries> {
+    let (headings, angles): (Vec<f64>, Vec<f64>) = map
+        .iter()
+        .filter_map(|p| Some((p.heading_deg.to_radians(), p.overturn_deg?.to_radians())))
+        .unzip();
+    let (lat, lon) = crate::commands::tilt::minima_of(vehicle, contacts, map)
+        .with_context(|| format!("stability map of {name}"))?;
+    let (Some(lat), Some(lon)) = (lat, lon) else {
+        anyhow::bail!("stability map of {name}: it does not tip both sideways and lengthwise at the headings drawn (it rolls away or is held by friction), so there is no map to draw");
+    };
+    let minima = MapMinima {
+        lateral: lat.0,
+        lateral_heading_rad: lat.1,
+        longitudinal: lon.0,
+        longitudinal_heading_rad: lon.1,
+    };
     Ok(MapSeries::new(name, headings, angles, minima)?)
 }
 

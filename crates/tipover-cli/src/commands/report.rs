@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use tipover::file::VehicleFile;
-use tipover::stability;
+
 use tipover::vehicle::Vehicle;
 use tipover::{DVec3, STANDARD_GRAVITY_M_S2};
 use tipover_plot::{render_svg, Figure, Heatmap, PhiCurves, Size, StabilityMap};
@@ -94,21 +94,22 @@ pub fn run(args: &Args) -> Result<()> {
     };
     let mut progress = Progress::stderr("report", files.len() as u64);
     let mut assessed = Vec::new();
+    let mut series = Vec::new();
+    let headings_deg: Vec<f64> = (0..180).map(|i| i as f64 * 2.0).collect();
     for (path, file) in &files {
+        let map = crate::commands::tilt::map(&file.vehicle, &file.contacts, &headings_deg, None)
+            .map_err(|e| vehicle_io::explain(path, file, "stability map", e.into()))?;
         assessed.push(
-            assess(path, file, radius_m)
+            assess(path, file, radius_m, &map)
                 .map_err(|e| vehicle_io::explain(path, file, "assessing", e))?,
+        );
+        series.push(
+            plot::map_series_of(&file.name, &file.vehicle, &file.contacts, &map)
+                .map_err(|e| vehicle_io::explain(path, file, "stability map", e))?,
         );
         progress.advance(1);
     }
     progress.finish();
-    let series = files
-        .iter()
-        .map(|(p, f)| {
-            plot::map_series(&f.name, &f.vehicle, 2.0)
-                .map_err(|e| vehicle_io::explain(p, f, "stability map", e))
-        })
-        .collect::<Result<Vec<_>>>()?;
     let map = StabilityMap::new("Stability map: static overturn angle by heading", series)?;
     let html = page(&assessed, &map, radius_m)?;
     let mut out = crate::output::open(Some(&args.output))?;
@@ -140,7 +141,12 @@ fn q(label: impl Into<String>, unit: &'static str, value: f64, decimals: usize) 
     }
 }
 
-fn assess(path: &Path, file: &VehicleFile, radius_m: f64) -> Result<Assessed> {
+fn assess(
+    path: &Path,
+    file: &VehicleFile,
+    radius_m: f64,
+    map: &[crate::commands::tilt::Point],
+) -> Result<Assessed> {
     let v = &file.vehicle;
     let stance = v.stance_straight();
     let mut data = vec![q("total mass", "kg", v.mass_kg(), 0)];
@@ -230,8 +236,18 @@ fn assess(path: &Path, file: &VehicleFile, radius_m: f64) -> Result<Assessed> {
         2,
     ));
 
-    let m = tipover::overturn::map_minima(&stance)?;
-    let level = stability::evaluate(&stance, DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_M_S2))?;
+    let (lat, lon) = crate::commands::tilt::minima_of(v, &file.contacts, map)?;
+    let (Some(lat), Some(lon)) = (lat, lon) else {
+        anyhow::bail!("it does not tip both sideways and lengthwise at every heading (it rolls away or is held by friction): no minima to report");
+    };
+    let m = tipover::overturn::MapMinima {
+        lateral: lat.0,
+        lateral_heading_rad: lat.1,
+        longitudinal: lon.0,
+        longitudinal_heading_rad: lon.1,
+    };
+    let level = tipover::measures::evaluator::Evaluator::new(v, v.straight(), &file.contacts)?
+        .evaluate(DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_M_S2))?;
     let mut minima = vec![
         q(
             "lateral static overturn angle",

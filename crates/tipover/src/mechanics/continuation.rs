@@ -55,6 +55,8 @@ pub struct Event {
     pub joint_rad: f64,
     /// For a tip: the part that goes first.
     pub part: RollPart,
+    /// The state just before it (to evaluate the support in force there).
+    pub state: State,
 }
 
 /// The result of raising the tilt.
@@ -74,12 +76,20 @@ impl Overturn {
         &self.events[..self.count]
     }
 
-    /// Replace the tip (and its entry among the events) by `tip`.
-    pub(crate) fn set_tip(&mut self, tip: Event) {
-        self.tip = Some(tip);
-        for e in self.events[..self.count].iter_mut().flatten() {
-            if e.kind == EventKind::Tip {
-                *e = tip;
+    /// The loss of equilibrium that ended the continuation (a tip or a
+    /// roll-away), if any.
+    pub fn loss(&self) -> Option<Event> {
+        self.first(|k| matches!(k, EventKind::Tip | EventKind::RollsAway))
+    }
+
+    /// Replace the loss of equilibrium (and its entry among the events) by
+    /// `e`, a tip or a roll-away.
+    pub(crate) fn set_loss(&mut self, e: Event) {
+        self.tip = (e.kind == EventKind::Tip).then_some(e);
+        self.rolls_away = e.kind == EventKind::RollsAway;
+        for x in self.events[..self.count].iter_mut().flatten() {
+            if matches!(x.kind, EventKind::Tip | EventKind::RollsAway) {
+                *x = e;
             }
         }
     }
@@ -179,6 +189,10 @@ const FALL_RAD: f64 = 0.02;
 /// fallen or rolled.
 const FALL_TRAVEL: f64 = 0.02;
 
+/// A jump that turns the vehicle by less than this many radians per vehicle
+/// length it moves is rolling away, not tipping.
+pub(crate) const ROLL_TURN: f64 = 0.2;
+
 /// An equilibrium reached by a jump from `from` is not a neighbouring one,
 /// unless a joint's stop caught the fall (a pivoting axle's body rolling
 /// onto its stop): then the vehicle goes on from there.
@@ -200,7 +214,10 @@ fn jumped(
         (eq.state.config.position_m - from.state.config.position_m).length() / model.length_m;
     let caught = eq.at_stop != 0 && from.at_stop == 0;
     if (turned[0].max(turned[1]) > FALL_RAD || travel > FALL_TRAVEL) && !caught {
-        let rolls_away = turned[0].max(turned[1]) < FALL_RAD && eq.lifted == from.lifted;
+        // Carried off without turning (in radians per vehicle length moved):
+        // rolling away; turning: a fall.
+        let lifted = (0..4).any(|i| !from.lifted[i] && eq.lifted[i]);
+        let rolls_away = !lifted && turned[0].max(turned[1]) < ROLL_TURN * travel;
         return Err(EquilibriumError::NoNeighbour {
             rolls_away,
             turned_rad: turned,
@@ -287,6 +304,7 @@ pub fn overturn<G: Ground + ?Sized>(
                             loaded: leq.lifted.map(|x| !x),
                             joint_rad: leq.joint_rad,
                             part: RollPart::Whole,
+                            state: ls,
                         },
                     )
                 };
@@ -381,6 +399,7 @@ pub fn overturn<G: Ground + ?Sized>(
                     loaded: leq.lifted.map(|x| !x),
                     joint_rad: leq.joint_rad,
                     part: part_of(model, turned),
+                    state: ls,
                 };
                 push(&mut out, e);
                 if last.0 {

@@ -601,9 +601,18 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         // rolling condition is on velocities and is integrated step by
         // step); near the equilibrium they stay, so that Newton converges.
         let mut follow = true;
+        let mut loaded_at_start: Option<[bool; 4]> = None;
+        let mut lifted_on_the_way = false;
         for iter in 0..MAX_ITERATIONS {
             self.update_anchors(state, follow);
             let (e, q, detail) = self.eval(state, g)?;
+            let loaded = detail.end_loads_n.map(|l| l[0] > 0.0 || l[1] > 0.0);
+            match loaded_at_start {
+                None => loaded_at_start = Some(loaded),
+                Some(l0) => {
+                    lifted_on_the_way |= (0..4).any(|i| l0[i] && !loaded[i]);
+                }
+            }
             let grad = self.scaled_gradient(&q);
             let gmax = grad.iter().fold(0.0f64, |a, x| a.max(x.abs()));
             if gmax < tol {
@@ -696,7 +705,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     return Ok(self.finish(state, &detail, iter));
                 }
                 let turned = self.turned(&start, &state.config);
-                return Err(self.ran_off(state, g, turned));
+                return Err(self.ran_off(state, &start, lifted_on_the_way, turned));
             }
             let moved = self.turned(&before, &state.config)[0]
                 + (state.config.position_m - before.position_m).length() / l;
@@ -705,11 +714,11 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             let travel = (state.config.position_m - start.position_m).length() / l;
             if turned[0] > MAX_EXCURSION_RAD || turned[1] > MAX_EXCURSION_RAD || travel > MAX_TRAVEL
             {
-                return Err(self.ran_off(state, g, turned));
+                return Err(self.ran_off(state, &start, lifted_on_the_way, turned));
             }
         }
         let turned = self.turned(&start, &state.config);
-        Err(self.ran_off(state, g, turned))
+        Err(self.ran_off(state, &start, lifted_on_the_way, turned))
     }
 
     /// Backtracking along `step` from `state` (energy `e`, gradient `grad`);
@@ -757,12 +766,19 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         ]
     }
 
-    fn ran_off(&self, state: &State, g: DVec3, turned_rad: [f64; 2]) -> EquilibriumError {
-        let lifted = self
-            .eval(state, g)
-            .map(|(_, _, d)| d.end_loads_n.iter().any(|l| l[0] <= 0.0 && l[1] <= 0.0))
-            .unwrap_or(true);
-        let rolls_away = !lifted && turned_rad[0].max(turned_rad[1]) < 0.5 * MAX_EXCURSION_RAD;
+    fn ran_off(
+        &self,
+        state: &State,
+        start: &Config,
+        lifted: bool,
+        turned_rad: [f64; 2],
+    ) -> EquilibriumError {
+        // Carried off on its wheels without lifting one and without turning
+        // much for the way it went: rolling away; otherwise tipping.
+        let travel = (state.config.position_m - start.position_m).length() / self.scale();
+        let rolls_away = !lifted
+            && turned_rad[0].max(turned_rad[1])
+                < super::continuation::ROLL_TURN * travel.max(1e-12);
         EquilibriumError::NoNeighbour {
             rolls_away,
             turned_rad,

@@ -7,9 +7,8 @@
 
 use glam::DVec2;
 
-use super::tilt::{tilt_on, TiltError};
+use super::tilt::{tilt_on, TiltError, TiltResult};
 use crate::ground::{Platform, PlatformError};
-use crate::mechanics::continuation::Overturn;
 use crate::mechanics::{ContactSpec, Equilibrium};
 use crate::vehicle::Vehicle;
 
@@ -58,7 +57,7 @@ pub fn platform_test(
     plates_m: [f64; 4],
     friction: Option<f64>,
     mut on_step: impl FnMut(PlatformStep),
-) -> Result<Overturn, PlatformTestError> {
+) -> Result<TiltResult, PlatformTestError> {
     let centre = vehicle_centre(vehicle);
     let deck = Platform::new(centre, DVec2::X, plates_m)?;
     Ok(tilt_on(

@@ -14,9 +14,23 @@
 use glam::{DVec2, DVec3};
 
 use crate::ground::Ground;
-use crate::mechanics::continuation::{overturn, Overturn, OverturnError};
-use crate::mechanics::{ContactSpec, Equilibrium, Model, ModelError};
+use crate::mechanics::continuation::{overturn, EventKind, Overturn, OverturnError};
+use crate::mechanics::{ContactSpec, Equilibrium, Model, ModelError, Solver};
+use crate::stability::{EdgeSide, RollPart};
 use crate::vehicle::Vehicle;
+
+/// One heading of the map: the events of the rising tilt and, for a tip,
+/// the side it tips toward and the part that goes first.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TiltResult {
+    /// The events and the tip or roll-away.
+    pub overturn: Overturn,
+    /// For a tip: the side of the support it tips over (the mode of the
+    /// support in force with the smallest margin just before it).
+    pub tip_side: Option<EdgeSide>,
+    /// For a tip: the part that goes first.
+    pub tip_part: RollPart,
+}
 
 /// The effective gravity, in the ground's frame, of a plane tilted by a
 /// rising angle with its uphill direction at `heading_from_uphill_rad`
@@ -58,7 +72,7 @@ pub fn tilt_on<G: Ground + ?Sized>(
     heading_from_uphill_rad: f64,
     friction: Option<f64>,
     on_step: impl FnMut(f64, &Equilibrium),
-) -> Result<Overturn, TiltError> {
+) -> Result<TiltResult, TiltError> {
     if !heading_from_uphill_rad.is_finite() || friction.is_some_and(|m| !m.is_finite()) {
         return Err(TiltError::NotFinite);
     }
@@ -66,17 +80,68 @@ pub fn tilt_on<G: Ground + ?Sized>(
     let l = model.longitudinal.truncate();
     let path = tilted_gravity(l, heading_from_uphill_rad);
     let mut result = overturn(&model, ground, &path, friction, on_step)?;
-    if model.is_rigid_body() && ground.is_flat() {
-        if let (Some(mut tip), Ok(exact)) = (
-            result.tip,
-            crate::overturn::static_overturn(&vehicle.stance_straight(), heading_from_uphill_rad),
-        ) {
-            tip.angle_rad = exact.angle_rad;
-            result.set_tip(tip);
+    let Some(mut loss) = result.loss() else {
+        return Ok(TiltResult {
+            overturn: result,
+            tip_side: None,
+            tip_part: RollPart::Whole,
+        });
+    };
+    // Tip or roll away: a tip is where a tipping mode of the support in
+    // force runs out of margin; an equilibrium lost with margin left on
+    // every tipping mode was lost by rolling.
+    let solver = Solver::new(&model, ground);
+    let mut s = loss.state;
+    let g = path(loss.angle_rad - crate::mechanics::continuation::TIP_BRACKET_RAD);
+    let weakest = solver.solve(&mut s, g).ok().and_then(|eq| {
+        let m = crate::measures::modes::modes(&model, &eq, g);
+        [
+            m.roll.map(|r| (m.roll_margin_rad, r)),
+            m.pitch.map(|p| (m.pitch_margin_rad, p)),
+        ]
+        .into_iter()
+        .flatten()
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+    });
+    let tips = weakest.is_none_or(|(margin, _)| margin < LOSS_MARGIN_RAD);
+    loss.kind = if tips {
+        EventKind::Tip
+    } else {
+        EventKind::RollsAway
+    };
+    let (mut tip_side, tip_part) = match (tips, weakest) {
+        (true, Some((_, mode))) => (Some(mode.side), mode.part),
+        _ => (None, loss.part),
+    };
+    if tips && model.is_rigid_body() && ground.is_flat() {
+        // The closed form of a rigid body on rigid contacts, which the
+        // continuation brackets (a test holds them together).
+        if let Ok(exact) =
+            crate::overturn::static_overturn(&vehicle.stance_straight(), heading_from_uphill_rad)
+        {
+            if (exact.angle_rad - loss.angle_rad).abs() < CLOSED_FORM_AGREEMENT_RAD {
+                loss.angle_rad = exact.angle_rad;
+                tip_side = Some(exact.edge);
+            }
         }
     }
-    Ok(result)
+    result.set_loss(loss);
+    Ok(TiltResult {
+        overturn: result,
+        tip_side,
+        tip_part,
+    })
 }
+
+/// An equilibrium lost while the weakest tipping mode still has this much
+/// margin was lost by rolling away (rad, 0.05 degree; a tip brackets it to
+/// 1e-5 degree).
+const LOSS_MARGIN_RAD: f64 = 0.05 * core::f64::consts::PI / 180.0;
+
+/// Where the continuation's tip of a rigid body lies this close to the
+/// closed form, the closed form is reported (rad, 0.01 degree: the
+/// penalty contacts bring about 1e-3 degree).
+const CLOSED_FORM_AGREEMENT_RAD: f64 = 0.01 * core::f64::consts::PI / 180.0;
 
 /// [`tilt_on`] on a flat plane: one heading of the stability map.
 pub fn tilt(
@@ -84,7 +149,7 @@ pub fn tilt(
     contacts: &ContactSpec,
     heading_from_uphill_rad: f64,
     friction: Option<f64>,
-) -> Result<Overturn, TiltError> {
+) -> Result<TiltResult, TiltError> {
     tilt_on(
         vehicle,
         contacts,

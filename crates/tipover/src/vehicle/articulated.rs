@@ -12,7 +12,7 @@ use super::{
     CgSpec, KinematicsError, PivotSpec, Problem, TankSpec, VehicleError, MAX_MASS_KG, MAX_TANKS,
 };
 use crate::math::{asin, atan, cos, sin, sqrt};
-use crate::stance::{Frame2, Part, Pivot, Pose, Stance};
+use crate::stance::{Frame2, Pose, Stance};
 use crate::support_polygon::Segment;
 
 /// One half-frame.
@@ -197,7 +197,7 @@ impl Articulated {
         let m = rs.mass_kg + fs.mass_kg;
         let cg = (cg_r * rs.mass_kg + cg_f * fs.mass_kg) / m;
         let h = (rs.cg.height_m * rs.mass_kg + fs.cg.height_m * fs.mass_kg) / m;
-        let (cg_m, liquid) = super::tank::place(
+        let (cg_m, _) = super::tank::place(
             &self.tanks,
             |b| if b == super::Body::Front { front } else { rear },
             m,
@@ -212,20 +212,6 @@ impl Articulated {
             ],
             cg_m,
             longitudinal: (front.origin - rear.origin).normalize(),
-            pivot: self.spec.roll_joint.map(|rj| {
-                let point_m = DVec3::new(joint.x, joint.y, rj.height_m);
-                Pivot {
-                    point_m,
-                    axis: rear.x,
-                    stop_rad: rj.stop_rad,
-                    front: Part {
-                        mass_kg: fs.mass_kg,
-                        cg_m: DVec3::new(cg_f.x, cg_f.y, fs.cg.height_m),
-                    },
-                    total_mass_kg: liquid.map_or(m, |l| l.total_mass_kg()),
-                }
-            }),
-            liquid,
         }
     }
 }

@@ -10,7 +10,7 @@ use super::{
     KinematicsError, Problem, TankSpec, VehicleError, MAX_TANKS,
 };
 use crate::math::{atan, perp, tan, unit};
-use crate::stance::{Frame2, Part, Pivot, Pose, Stance};
+use crate::stance::{Frame2, Pose, Stance};
 use crate::support_polygon::Segment;
 
 /// An axle's wheels.
@@ -253,7 +253,7 @@ impl Conventional {
             }
         };
         let cg = f.point(s.cg.forward_m, s.cg.left_m);
-        let (cg_m, liquid) = super::tank::place(
+        let (cg_m, _) = super::tank::place(
             &self.tanks,
             |_| f,
             s.mass_kg,
@@ -268,22 +268,6 @@ impl Conventional {
             ],
             cg_m,
             longitudinal: f.x,
-            pivot: s.front_axle.pivot.map(|p| {
-                let at = f.point(s.wheelbase_m, 0.0);
-                let point_m = DVec3::new(at.x, at.y, p.height_m);
-                Pivot {
-                    point_m,
-                    axis: f.x,
-                    stop_rad: p.stop_rad,
-                    // The axle itself is taken as massless.
-                    front: Part {
-                        mass_kg: 0.0,
-                        cg_m: point_m,
-                    },
-                    total_mass_kg: liquid.map_or(s.mass_kg, |l| l.total_mass_kg()),
-                }
-            }),
-            liquid,
         }
     }
 }

@@ -10,5 +10,6 @@ mod pivot;
 mod pivot_phase;
 mod properties;
 mod roll_joint;
+mod scratch;
 mod tanks;
 mod vehicle_files;
