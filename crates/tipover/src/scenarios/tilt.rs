@@ -87,9 +87,11 @@ pub fn tilt_on<G: Ground + ?Sized>(
             tip_part: RollPart::Whole,
         });
     };
-    // Tip or roll away: a tip is where a tipping mode of the support in
-    // force runs out of margin; an equilibrium lost with margin left on
-    // every tipping mode was lost by rolling.
+    // Tip or roll away: the continuation calls a loss of equilibrium that
+    // lifts or turns the vehicle a tip; one that carries it off on its
+    // wheels is a tip all the same where a tipping mode of the support in
+    // force has run out of margin (the tyres lift as it rolls), and rolling
+    // away otherwise.
     let solver = Solver::new(&model, ground);
     let mut s = loss.state;
     let g = path(loss.angle_rad - crate::mechanics::continuation::TIP_BRACKET_RAD);
@@ -103,7 +105,8 @@ pub fn tilt_on<G: Ground + ?Sized>(
         .flatten()
         .min_by(|a, b| a.0.total_cmp(&b.0))
     });
-    let tips = weakest.is_none_or(|(margin, _)| margin < LOSS_MARGIN_RAD);
+    let tips =
+        loss.kind == EventKind::Tip || weakest.is_none_or(|(margin, _)| margin < LOSS_MARGIN_RAD);
     loss.kind = if tips {
         EventKind::Tip
     } else {
