@@ -161,6 +161,10 @@ const TRUST: f64 = 0.01;
 /// Converged when every generalised force is below this fraction of the
 /// weight (moments over the vehicle's length).
 const FORCE_TOL: f64 = 1e-6;
+/// The centre of pressure is moved when it has shifted by more than this
+/// fraction of the segment (or while the vehicle moves, or when an end
+/// lifts); smaller shifts wait, so that Newton converges.
+const COP_STEP: f64 = 0.01;
 /// A Newton step that moves the vehicle by more than this (rad, or vehicle
 /// lengths) moves the rolling anchors along with the wheels.
 const FOLLOW_STEP: f64 = 1e-5;
@@ -180,8 +184,11 @@ const RAMP: f64 = 0.1;
 pub struct Solver<'a, G: ?Sized> {
     pub(crate) model: &'a Model,
     pub(crate) ground: &'a G,
-    /// Tangential penalty stiffness, N/m.
-    k_t: f64,
+    /// Tangential stiffness per tyre, N/m: a stiff penalty for a rigid
+    /// contact, the tyre's radial stiffness for a sprung one (a tyre is about
+    /// as stiff across its patch as radially; a rigid tangential spring on a
+    /// soft radial one would lock the patch as the body sinks and pitches).
+    k_t: [f64; 4],
     /// Stop stiffness, N m / rad.
     k_stop: f64,
     ramp_m: [f64; 4],
@@ -277,9 +284,21 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     pub fn new(model: &'a Model, ground: &'a G) -> Self {
         let w = model.mass_kg * crate::STANDARD_GRAVITY_M_S2;
         let l = model.length_m;
-        let k_t = w / (super::model::RIGID_DEFLECTION * l);
-        let ramp_m =
-            core::array::from_fn(|i| RAMP * (w / 8.0) / (model.tyres[i].stiffness_n_m / 2.0));
+        let rigid_t = w / (super::model::RIGID_DEFLECTION * l);
+        let k_t = core::array::from_fn(|i| {
+            let t = &model.tyres[i];
+            if t.rigid {
+                rigid_t
+            } else {
+                t.stiffness_n_m
+            }
+        });
+        // The smooth onset: a tenth of a rigid contact's compression under an
+        // eighth of the weight, and never more than a micron per metre of
+        // vehicle (a tyre spring then keeps its load over stiffness to 1e-4).
+        let ramp_m = core::array::from_fn(|i| {
+            (RAMP * (w / 8.0) / (model.tyres[i].stiffness_n_m / 2.0)).min(1e-6 * l)
+        });
         Self {
             model,
             ground,
@@ -414,12 +433,12 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             let (energy, f) = match tyre.wheels {
                 Wheels::Braked => {
                     let ut = u - n * u.dot(n);
-                    (0.5 * self.k_t * ut.length_squared(), -ut * self.k_t)
+                    (0.5 * self.k_t[i] * ut.length_squared(), -ut * self.k_t[i])
                 }
                 Wheels::Rolling | Wheels::Differential => {
                     let l = tangent(lat_w, n);
                     let el = u.dot(l);
-                    (0.5 * self.k_t * el * el, -l * (self.k_t * el))
+                    (0.5 * self.k_t[i] * el * el, -l * (self.k_t[i] * el))
                 }
             };
             acc.e += energy;
@@ -451,11 +470,12 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 dirs[k] = f;
                 ends[k] = [p0, p1];
             }
-            acc.e += 0.5 * self.k_t * sigma * sigma;
+            let kd = self.k_t[li].min(self.k_t[ri]);
+            acc.e += 0.5 * kd * sigma * sigma;
             for (k, i) in [li, ri].into_iter().enumerate() {
                 let t = &m.tyres[i];
                 let lam = state.anchors.cop[i];
-                let f = -dirs[k] * (self.k_t * sigma);
+                let f = -dirs[k] * (kd * sigma);
                 acc.force(t.body, ends[k][0], f * (1.0 - lam));
                 acc.force(t.body, ends[k][1], f * lam);
                 detail.tangential_n[i] += f;
@@ -520,8 +540,16 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             // The centre of pressure follows the loads while the vehicle
             // moves, or jumps to the loaded end when the other lifts; near
             // the equilibrium it stays, so that Newton converges.
-            let lam = if w0 + w1 > 0.0 && (follow || w0 == 0.0 || w1 == 0.0) {
-                w1 / (w0 + w1)
+            let mut fresh = if w0 + w1 > 0.0 { w1 / (w0 + w1) } else { old };
+            // An end with almost none of the tyre's load grips no more: the
+            // tyre turns about its loaded edge.
+            if fresh < COP_STEP {
+                fresh = 0.0;
+            } else if fresh > 1.0 - COP_STEP {
+                fresh = 1.0;
+            }
+            let lam = if follow || w0 == 0.0 || w1 == 0.0 || (fresh - old).abs() > COP_STEP {
+                fresh
             } else {
                 old
             };

@@ -16,6 +16,14 @@ use crate::common::{shipped, vehicle};
 /// Same physics along two paths: rounding only (see properties.rs).
 const TOL: f64 = 1e-9;
 
+fn model_size(c: &CircleSetup) -> f64 {
+    let s = c.body_stance();
+    s.contacts
+        .iter()
+        .map(|q| q.a.length().max(q.b.length()))
+        .fold(0.0, f64::max)
+}
+
 fn body_of(v: &Vehicle) -> Body {
     match v {
         Vehicle::Conventional(_) => Body::Chassis,
@@ -26,17 +34,21 @@ fn body_of(v: &Vehicle) -> Body {
 #[test]
 fn symmetric_tractor_on_level_ground_has_no_load_transfer() {
     let v = shipped("mazzetto2013-articulated.toml");
-    let l = tipover::loads::wheel_loads(
-        &v.stance_straight(),
-        DVec3::new(0.0, 0.0, -G),
-        v.mass_kg(),
-        [2e5; 4],
-    )
-    .unwrap();
-    assert!(l.ltr.abs() < 1e-12);
+    let contacts = tipover::mechanics::ContactSpec {
+        stiffness_n_m: [Some(2e5); 4],
+        ..tipover::mechanics::ContactSpec::defaults(&v)
+    };
+    let e = tipover::measures::evaluator::Evaluator::new(&v, v.straight(), &contacts).unwrap();
+    let l = e.wheel_loads(DVec3::new(0.0, 0.0, -G)).unwrap();
+    assert!(l.ltr.abs() < 1e-9, "{}", l.ltr);
     // Front half 570 kg over its axle, rear 380 kg over its: the lever rule.
-    assert!((l.normal_n[2] + l.normal_n[3] - 570.0 * G).abs() < 1e-6);
-    assert!(l.friction_demand.abs() < 1e-15);
+    let front = l.normal_n[2] + l.normal_n[3];
+    assert!(
+        (front - 570.0 * G).abs() < 1e-4 * 950.0 * G,
+        "{front} vs {}",
+        570.0 * G
+    );
+    assert!(l.friction_demand.abs() < 1e-12);
 }
 
 #[test]
@@ -215,34 +227,29 @@ fn overturn_speed_on_level_ground_is_sqrt_g_r_a_over_h() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(128))]
 
-    /// Wheel loads balance the normal force and its moment about P.
+    /// Wheel loads of the core's equilibrium balance the normal force, and
+    /// their resultant passes through P (the centre of gravity projected
+    /// along the effective gravity), wherever the contact ends carry them.
     #[test]
-    fn wheel_loads_balance(v in vehicle(false), f in 1.0..10.0f64, slope_deg in 0.0..30.0f64, phi in 0.0..TAU, k in proptest::array::uniform4(1e4..1e6f64)) {
+    fn wheel_loads_balance(v in vehicle(false), f in 1.0..10.0f64, slope_deg in 0.0..30.0f64, phi in 0.0..TAU) {
         let c = CircleSetup::new(&v, v.min_turn_radius_m() * f).unwrap();
-        let Ok(Ok(l)) = c.wheel_loads(slope_deg.to_radians(), phi, Motion::STILL, k) else { return Ok(()) };
-        let s = c.evaluate(slope_deg.to_radians(), phi).unwrap();
-        let st = c.body_stance();
-        let n = v.mass_kg() * G * slope_deg.to_radians().cos();
-        let total: f64 = l.normal_n.iter().sum();
-        prop_assert!((total - n).abs() < 1e-6 * n);
-        prop_assert!(l.normal_n.iter().all(|x| *x >= 0.0));
-        // Resultant through P while at most one wheel has lifted; with two
-        // lifted, P lies within the tyres' width beyond their centres and the
-        // patches take the offset (see tipover::loads).
-        if l.lifted.iter().filter(|x| **x).count() > 1 {
-            let one_side = l.lifted == [true, false, true, false] || l.lifted == [false, true, false, true];
-            if one_side {
-                prop_assert!((l.ltr.abs() - 1.0).abs() < 1e-12, "one side lifted: ltr {}", l.ltr);
+        let g = c.effective_gravity_m_s2(slope_deg.to_radians(), phi, Motion::STILL).unwrap();
+        let Ok(eq) = c.evaluator().equilibrium(g) else { return Ok(()) };
+        let model = c.evaluator().model();
+        let n = v.mass_kg() * -g.z;
+        let total: f64 = eq.loads_n.iter().sum();
+        prop_assert!((total - n).abs() < 1e-6 * n, "{total} vs {n}");
+        prop_assert!(eq.loads_n.iter().all(|x| *x >= 0.0));
+        let mut moment = glam::DVec2::ZERO;
+        for i in 0..4 {
+            for e in 0..2 {
+                moment += eq.end_m(model, i, e).truncate() * eq.end_loads_n[i][e];
             }
-            return Ok(());
         }
-        let moment: glam::DVec2 = (0..4).map(|i| (st.contacts[i].a + st.contacts[i].b) / 2.0 * l.normal_n[i]).sum();
-        let p_body = moment / total;
-        // P in plane coordinates maps to the same point through the pose.
-        let pose = c.pose_at(phi);
-        let (sn, cs) = pose.heading_rad.sin_cos();
-        let p_plane = pose.position_m + glam::DVec2::new(cs * p_body.x - sn * p_body.y, sn * p_body.x + cs * p_body.y);
-        prop_assert!((p_plane - s.projected_cg_m).length() < 1e-6, "{p_plane} vs {}", s.projected_cg_m);
+        let p = moment / total;
+        let cg = eq.cg_m;
+        let want = cg.truncate() + g.truncate() * (cg.z / -g.z);
+        prop_assert!((p - want).length() < 1e-6 * model_size(&c), "{p} vs {want}");
     }
 
     /// Zero speed and acceleration give exactly the static result.

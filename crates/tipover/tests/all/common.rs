@@ -158,3 +158,18 @@ pub fn scaled(v: &Vehicle, k: f64) -> Vehicle {
         }
     }
 }
+
+/// The overturn angle of the statics core's continuation at a heading, rad
+/// (the tip, or where it rolls away); panics when there is none.
+pub fn core_tip_rad(
+    v: &Vehicle,
+    contacts: &tipover::mechanics::ContactSpec,
+    heading_rad: f64,
+) -> f64 {
+    let r = tipover::scenarios::tilt::tilt(v, contacts, heading_rad, None)
+        .unwrap_or_else(|e| panic!("heading {}: {e}", heading_rad.to_degrees()));
+    r.overturn
+        .loss()
+        .unwrap_or_else(|| panic!("heading {}: no overturn", heading_rad.to_degrees()))
+        .angle_rad
+}

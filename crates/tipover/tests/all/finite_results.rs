@@ -215,11 +215,7 @@ fn stability_finite(what: &str, s: &Stability) -> Result<(), TestCaseError> {
 }
 
 fn overturn_finite(what: &str, o: &Overturn) -> Result<(), TestCaseError> {
-    finite(what, o.angle_rad)?;
-    if let Some(a) = o.axle_free_rad {
-        finite(&format!("{what}: axle free"), a)?;
-    }
-    Ok(())
+    finite(what, o.angle_rad)
 }
 
 proptest! {
@@ -268,7 +264,15 @@ proptest! {
         finite("min_turn_radius_m", r_min)?;
         let radius = (r_min * radius_factor).min(r_min.max(1e4));
         let motion = Motion { speed_m_s: speed, accel_m_s2: accel };
-        if let Ok(c) = CircleSetup::new(&v, radius) {
+        let contacts = tipover::mechanics::ContactSpec {
+            stiffness_n_m: stiffness.map(Some),
+            ..file.contacts
+        };
+        let circle = v
+            .steady_turn(radius)
+            .ok()
+            .and_then(|s| CircleSetup::with_contacts(&v, radius, s, &contacts).ok());
+        if let Some(c) = circle {
             for m in [Motion::STILL, motion] {
                 if let Ok(s) = c.evaluate_moving(slope_rad, phi, m) {
                     stability_finite("circle", &s)?;
@@ -280,7 +284,7 @@ proptest! {
                 if let Ok(g) = c.effective_gravity_m_s2(slope_rad, phi, m) {
                     prop_assert!(g.is_finite(), "effective gravity {g}");
                 }
-                if let Ok(Ok(l)) = c.wheel_loads(slope_rad, phi, m, stiffness) {
+                if let Ok(Ok(l)) = c.wheel_loads(slope_rad, phi, m) {
                     for (i, n) in l.normal_n.iter().enumerate() {
                         finite(&format!("load {i}"), *n)?;
                     }

@@ -3,13 +3,11 @@
 mod beyond;
 mod closed_forms;
 mod common;
+mod core;
 mod finite_results;
 mod golden;
 mod input_limits;
-mod pivot;
 mod pivot_phase;
 mod properties;
-mod roll_joint;
-mod scratch;
 mod tanks;
 mod vehicle_files;

@@ -151,9 +151,10 @@ fn stopped_pivot_tips_where_the_integrated_mechanism_says() {
     let contacts = ContactSpec::defaults(&v);
     for heading in [120.0, 270.0, 300.0, 240.0] {
         let o = tilt(&v, &contacts, f64::to_radians(heading), None).unwrap();
-        let tip = o.tip.expect("tips").angle_rad.to_degrees();
-        let stop = o.first(|k| matches!(k, EventKind::Stop(_)));
+        let tip = o.overturn.tip.expect("tips").angle_rad.to_degrees();
+        let stop = o.overturn.first(|k| matches!(k, EventKind::Stop(_)));
         let lift = o
+            .overturn
             .first(|k| matches!(k, EventKind::Lift(_)))
             .unwrap()
             .angle_rad

@@ -5,13 +5,24 @@ use std::f64::consts::FRAC_PI_2;
 
 use glam::DVec3;
 use tipover::ground::GroundPlane;
-use tipover::overturn::static_overturn;
-use tipover::stability::{evaluate, Support};
+use tipover::measures::evaluator::Evaluator;
+use tipover::mechanics::ContactSpec;
+use tipover::stability::evaluate;
 use tipover::vehicle::{AddedMass, Body, CgSpec, TankShape, TankSpec, Vehicle};
 
-use crate::common::shipped;
+use crate::common::{core_tip_rad, shipped};
 
-const TOL: f64 = 1e-9;
+/// The statics core against a closed form: rigid contacts are stiff
+/// penalty springs (a millionth of the vehicle's size under its weight),
+/// so indices agree to about 1e-3 percent.
+const TOL: f64 = 1e-3;
+/// Overturn angles of the core's continuation: its bracket and the penalty
+/// contacts, rad (about 0.003 degree).
+const ANGLE_TOL: f64 = 5e-5;
+
+fn static_overturn_core(v: &Vehicle, heading_rad: f64) -> f64 {
+    core_tip_rad(v, &ContactSpec::braked(), heading_rad)
+}
 
 fn sprayer(fill: f64) -> TankSpec {
     TankSpec {
@@ -74,23 +85,18 @@ fn side_slope_closed_form_for_a_box_tank() {
     let dry_cg = dry.stance_straight().cg_m;
     let (md, ml) = (dry.mass_kg(), t.liquid_kg());
     let cg = (dry_cg * md + liquid * ml) / (md + ml);
-    let expected = evaluate(
-        &tipover::stance::Stance {
-            cg_m: cg,
-            liquid: None,
-            ..st
-        },
-        g,
-    )
-    .unwrap();
-    let got = Support::new(&st).unwrap().evaluate(g).unwrap();
+    let expected = evaluate(&tipover::stance::Stance { cg_m: cg, ..st }, g).unwrap();
+    let got = Evaluator::new(&v, v.straight(), &ContactSpec::braked())
+        .unwrap()
+        .evaluate(g)
+        .unwrap();
     assert!(
         (got.si_roll - expected.si_roll).abs() < TOL,
         "{} vs {}",
         got.si_roll,
         expected.si_roll
     );
-    assert!((got.roll_margin_rad() - expected.roll_margin_rad()).abs() < TOL);
+    assert!((got.roll_margin_rad() - expected.roll_margin_rad()).abs() < 1e-5);
 }
 
 #[test]
@@ -98,12 +104,8 @@ fn a_half_full_tank_is_less_stable_than_the_same_liquid_frozen() {
     let (wet, frozen) = (tractor_with(0.5), tractor_frozen(0.5));
     for heading_deg in [60.0f64, 90.0, 120.0, 180.0, 270.0] {
         let h = heading_deg.to_radians();
-        let a = static_overturn(&wet.stance_straight(), h)
-            .unwrap()
-            .angle_rad;
-        let b = static_overturn(&frozen.stance_straight(), h)
-            .unwrap()
-            .angle_rad;
+        let a = static_overturn_core(&wet, h);
+        let b = static_overturn_core(&frozen, h);
         assert!(a < b, "heading {heading_deg}: sloshing {a} vs frozen {b}");
     }
 }
@@ -118,15 +120,9 @@ fn a_full_or_an_empty_tank_does_not_slosh() {
         };
         let wet = tractor_with(fill);
         let h = FRAC_PI_2;
-        let a = static_overturn(&wet.stance_straight(), h)
-            .unwrap()
-            .angle_rad;
-        let b = static_overturn(&frozen.stance_straight(), h)
-            .unwrap()
-            .angle_rad;
-        // The settled path finds the root by bisection: 40 halvings of a
-        // quarter degree leave far less than 1e-9 rad.
-        assert!((a - b).abs() < 1e-9, "fill {fill}: {a} vs {b}");
+        let a = static_overturn_core(&wet, h);
+        let b = static_overturn_core(&frozen, h);
+        assert!((a - b).abs() < ANGLE_TOL, "fill {fill}: {a} vs {b}");
     }
     assert_eq!(
         shipped("mazzetto2013-conventional.toml")
@@ -139,9 +135,12 @@ fn a_full_or_an_empty_tank_does_not_slosh() {
 #[test]
 fn level_ground_is_100_with_liquid() {
     let v = tractor_with(0.4);
-    let r = evaluate(&v.stance_straight(), GroundPlane::level().gravity_m_s2()).unwrap();
+    let r = Evaluator::new(&v, v.straight(), &ContactSpec::braked())
+        .unwrap()
+        .evaluate(GroundPlane::level().gravity_m_s2())
+        .unwrap();
     assert!((r.si_roll - 100.0).abs() < TOL && (r.si_pitch - 100.0).abs() < TOL);
-    assert!((v.mass_kg() - (950.0 + 0.4 * 0.6 * 0.7 * 0.5 * 1000.0)).abs() < TOL);
+    assert!((v.mass_kg() - (950.0 + 0.4 * 0.6 * 0.7 * 0.5 * 1000.0)).abs() < 1e-9);
 }
 
 #[test]
@@ -212,17 +211,16 @@ fn a_horizontal_cylinder_sprayer_tank() {
             at: frozen_at,
         }])
         .unwrap();
-    let a = static_overturn(&v.stance_straight(), FRAC_PI_2)
-        .unwrap()
-        .angle_rad;
-    let b = static_overturn(&frozen.stance_straight(), FRAC_PI_2)
-        .unwrap()
-        .angle_rad;
+    let a = static_overturn_core(&v, FRAC_PI_2);
+    let b = static_overturn_core(&frozen, FRAC_PI_2);
     assert!(a < b, "{a} vs {b}");
     // Level ground: the same as frozen, to the quadrature's accuracy.
     let level = GroundPlane::level().gravity_m_s2();
-    let r = evaluate(&v.stance_straight(), level).unwrap();
-    assert!((r.si_roll - 100.0).abs() < 1e-6);
+    let r = Evaluator::new(&v, v.straight(), &ContactSpec::braked())
+        .unwrap()
+        .evaluate(level)
+        .unwrap();
+    assert!((r.si_roll - 100.0).abs() < TOL);
     let bad = TankSpec {
         width_m: 0.5,
         ..cyl
@@ -246,4 +244,81 @@ fn a_horizontal_cylinder_sprayer_tank() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("tank[0].shape"), "{e}");
+}
+
+/// A full tank cannot slosh: on the front half of an articulated tractor
+/// with an oscillating joint it is the same as the same mass fixed there as
+/// a `[[mass]]` (the fourth reproducer: it was counted with the
+/// rear half and differed by up to 9.3 degrees).
+#[test]
+fn a_full_tank_on_the_front_half_is_a_mass_on_the_front_half() {
+    let base = shipped("examples/articulated-oscillating.toml");
+    let tank = TankSpec {
+        body: Body::Front,
+        shape: TankShape::Box,
+        at: CgSpec {
+            forward_m: 0.2,
+            left_m: 0.0,
+            height_m: 0.6,
+        },
+        length_m: 0.4,
+        width_m: 0.5,
+        height_m: 0.4,
+        fill_fraction: 1.0,
+        density_kg_m3: 1000.0,
+    };
+    let wet = base.with_tanks(&[tank]).unwrap();
+    let fixed = base
+        .with_added_masses(&[AddedMass {
+            mass_kg: tank.liquid_kg(),
+            body: Body::Front,
+            at: CgSpec {
+                forward_m: 0.2,
+                left_m: 0.0,
+                height_m: 0.6 + 0.2,
+            },
+        }])
+        .unwrap();
+    let contacts = ContactSpec::defaults(&base);
+    // The equilibrium, loads and indices at a few tilts and headings.
+    let ew = Evaluator::new(&wet, wet.straight(), &contacts).unwrap();
+    let ef = Evaluator::new(&fixed, fixed.straight(), &contacts).unwrap();
+    for (heading_deg, tilt_deg) in [
+        (45.0f64, 30.0f64),
+        (90.0, 35.0),
+        (135.0, 30.0),
+        (200.0, 25.0),
+    ] {
+        let g = tipover::scenarios::tilt::tilted_gravity(glam::DVec2::X, heading_deg.to_radians())(
+            tilt_deg.to_radians(),
+        );
+        let (a, b) = (ew.wheel_loads(g).unwrap(), ef.wheel_loads(g).unwrap());
+        for i in 0..4 {
+            assert!(
+                (a.normal_n[i] - b.normal_n[i]).abs() < 1e-3 * wet.mass_kg() * 9.80665,
+                "heading {heading_deg} tilt {tilt_deg} tyre {i}: tank {} vs mass {}",
+                a.normal_n[i],
+                b.normal_n[i]
+            );
+        }
+        let (sa, sb) = (ew.evaluate(g).unwrap(), ef.evaluate(g).unwrap());
+        assert!(
+            (sa.si_roll - sb.si_roll).abs() < 1e-2,
+            "{} vs {}",
+            sa.si_roll,
+            sb.si_roll
+        );
+    }
+    // And the overturn angle where the front half goes over first.
+    for heading_deg in [135.0f64, 180.0] {
+        let h = heading_deg.to_radians();
+        let a = core_tip_rad(&wet, &contacts, h);
+        let b = core_tip_rad(&fixed, &contacts, h);
+        assert!(
+            (a - b).abs() < ANGLE_TOL,
+            "heading {heading_deg}: tank {} vs mass {}",
+            a.to_degrees(),
+            b.to_degrees()
+        );
+    }
 }

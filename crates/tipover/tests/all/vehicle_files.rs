@@ -296,15 +296,19 @@ fn tyre_stiffness_per_axle() {
     );
     let f = parse_vehicle(&text).unwrap();
     // Read from the file as written: exact, within one rounding.
-    let same = |a: [f64; 4], b: f64| a.iter().all(|x| (x - b).abs() <= 1e-12 * b);
+    let same = |a: [Option<f64>; 4], b: f64| {
+        a.iter()
+            .all(|x| x.is_some_and(|x| (x - b).abs() <= 1e-12 * b))
+    };
     assert!(
-        same(f.tyre_stiffness_n_m, 2e5),
+        same(f.contacts.stiffness_n_m, 2e5),
         "the front axle takes the rear's"
     );
-    assert!(same(
-        parse_vehicle(CONVENTIONAL).unwrap().tyre_stiffness_n_m,
-        1.0
-    ));
+    // Without stiffness the contacts are rigid.
+    assert_eq!(
+        parse_vehicle(CONVENTIONAL).unwrap().contacts.stiffness_n_m,
+        [None; 4]
+    );
     let bad = text.replace("200000", "-5");
     let e = error(&bad);
     assert_names(
@@ -313,4 +317,23 @@ fn tyre_stiffness_per_axle() {
         Some("tyre_stiffness_n_m"),
         &bad,
     );
+}
+
+#[test]
+fn wheels_per_axle_with_documented_defaults() {
+    use tipover::mechanics::Wheels;
+    let f = parse_vehicle(CONVENTIONAL).unwrap();
+    assert_eq!(
+        (f.contacts.rear, f.contacts.front),
+        (Wheels::Braked, Wheels::Rolling)
+    );
+    let text = CONVENTIONAL.replace(
+        "tyre_width_m = 0.20",
+        "tyre_width_m = 0.20\nwheels = \"rolling\"",
+    );
+    assert_eq!(parse_vehicle(&text).unwrap().contacts.rear, Wheels::Rolling);
+    let bad = text.replace("\"rolling\"", "\"locked\"");
+    let e = error(&bad);
+    assert_names(&e, "rear_axle.wheels", Some("wheels"), &bad);
+    assert!(e.message.contains("differential"), "{}", e.message);
 }
