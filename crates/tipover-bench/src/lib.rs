@@ -20,3 +20,13 @@ pub fn conventional() -> Vehicle {
     .expect("shipped vehicle file is valid")
     .vehicle
 }
+
+/// The conventional tractor with its front axle on a pivot (stops at 10
+/// degrees), from `vehicles/examples/`.
+pub fn conventional_pivot() -> Vehicle {
+    parse_vehicle(include_str!(
+        "../../../vehicles/examples/conventional-pivot.toml"
+    ))
+    .expect("shipped vehicle file is valid")
+    .vehicle
+}

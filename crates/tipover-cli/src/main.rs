@@ -30,6 +30,7 @@ enum Command {
     ImuSim(commands::imu_sim::Args),
     Monitor(commands::monitor::Args),
     Paper(commands::paper::Args),
+    Platform(commands::platform::Args),
     Plot(commands::plot::Args),
     Report(commands::report::Args),
     Tilt(commands::tilt::Args),
@@ -45,6 +46,7 @@ fn main() -> ExitCode {
         Command::Plot(a) => commands::plot::run(a),
         Command::Report(a) => commands::report::run(a),
         Command::Tilt(a) => commands::tilt::run(a),
+        Command::Platform(a) => commands::platform::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

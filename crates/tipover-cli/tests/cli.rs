@@ -385,7 +385,7 @@ fn item8_a_centre_of_gravity_on_the_edge_does_not_panic() {
 fn item9_steps_and_grids_have_stated_limits() {
     let v = "vehicles/mazzetto2013-conventional.toml";
     let o = tipover(&["tilt", "--vehicle", v, "--heading-step", "1e-6"]);
-    refused(&o, &["--heading-step", "at least 0.1"]);
+    refused(&o, &["--heading-step", "at least 1"]);
     let out = scratch("plots");
     let out = out.to_str().unwrap();
     let o = tipover(&[
@@ -398,7 +398,7 @@ fn item9_steps_and_grids_have_stated_limits() {
         "--out-dir",
         out,
     ]);
-    refused(&o, &["--heading-step 1e-300", "at least 0.1"]);
+    refused(&o, &["--heading-step 1e-300", "at least 1"]);
     let o = tipover(&[
         "plot",
         "circle",
@@ -441,10 +441,10 @@ fn item9_steps_and_grids_have_stated_limits() {
     ]);
     refused(&o, &["limit of 100000 points for JSON"]);
     for (cmd, limit) in [
-        (&["tilt", "--help"][..], "3600 headings"),
+        (&["tilt", "--help"][..], "360 headings"),
         (&["circle", "--help"][..], "10000000 points"),
         (&["plot", "circle", "--help"][..], "3601 positions"),
-        (&["plot", "tilt", "--help"][..], "3600 headings"),
+        (&["plot", "tilt", "--help"][..], "360 headings"),
     ] {
         let h = stdout(&tipover(cmd));
         assert!(h.contains(limit), "{cmd:?}: {h}");
@@ -585,16 +585,14 @@ fn item12_messages_name_the_file_and_field_or_the_flag() {
         "examples/articulated-oscillating.toml",
         &[("height_m = 0.30", "height_m = 2.0")],
     );
-    let o = tipover(&["tilt", "--vehicle", &v]);
+    // On the statics core a roll joint 2 m high is no error: the core
+    // finds how the halves tip (the old construction had no front or rear
+    // edge left and failed without naming the field).
+    let o = tipover(&["tilt", "--vehicle", &v, "--heading-step", "30"]);
     std::fs::remove_dir_all(&dir).ok();
-    refused(
-        &o,
-        &[
-            "examples-articulated-oscillating.toml",
-            "roll_joint.height_m",
-            "front or rear",
-        ],
-    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("lateral      minimum:"), "{text}");
     let o = tipover(&[
         "circle",
         "--vehicle",
@@ -609,4 +607,60 @@ fn item12_messages_name_the_file_and_field_or_the_flag() {
         "1e200",
     ]);
     refused(&o, &["--speed 1e200", "50 m/s"]);
+}
+
+#[test]
+fn platform_prints_loads_events_and_the_overturn() {
+    let o = tipover(&[
+        "platform",
+        "--vehicle",
+        "vehicles/examples/conventional-pivot.toml",
+        "--tilt",
+        "0:40:10",
+        "--rotation",
+        "120",
+        "--format",
+        "json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    let steps = v["steps"].as_array().unwrap();
+    // The continuation stops at the overturn (about 35.6 degrees).
+    assert_eq!(steps.len(), 4);
+    // Level: the lever rule, 950 kg with the centre of gravity 0.8 of 1.2 m forward.
+    let level: Vec<f64> = steps[0]["loads_n"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let w = 950.0 * 9.80665;
+    assert!(
+        (level[0] + level[1] - w / 3.0).abs() < 1e-3 * w,
+        "{level:?}"
+    );
+    let events: Vec<&str> = v["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["event"].as_str().unwrap())
+        .collect();
+    assert!(
+        events.contains(&"lift") && events.contains(&"stop"),
+        "{events:?}"
+    );
+    assert_eq!(v["outcome"], "tip");
+    let tip = v["overturn_deg"].as_f64().unwrap();
+    assert!((tip - 35.64).abs() < 0.05, "{tip}");
+    // Plates out of range are refused, naming the flag.
+    let o = tipover(&[
+        "platform",
+        "--vehicle",
+        "vehicles/examples/conventional-pivot.toml",
+        "--tilt",
+        "0:10:5",
+        "--plates",
+        "0,0,5,0",
+    ]);
+    refused(&o, &["--plates", "plate 2"]);
 }

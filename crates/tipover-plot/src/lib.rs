@@ -35,6 +35,7 @@ mod curves;
 mod font;
 mod heatmap;
 mod key;
+mod platform;
 mod polar;
 mod top_view;
 
@@ -42,6 +43,7 @@ pub use colour::si_colour;
 pub use contour::contour_lines;
 pub use curves::{PhiCurves, PublishedPoint};
 pub use heatmap::{CircleGrid, Heatmap, CONTOUR_LEVELS};
+pub use platform::PlatformLoads;
 pub use polar::{MapSeries, StabilityMap};
 pub use top_view::{TopView, TopViewPosition};
 

@@ -4,6 +4,7 @@ pub mod circle;
 pub mod imu_sim;
 pub mod monitor;
 pub mod paper;
+pub mod platform;
 pub mod plot;
 pub mod report;
 pub mod tilt;

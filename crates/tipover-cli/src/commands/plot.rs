@@ -35,6 +35,9 @@ pub struct Args {
 enum What {
     Circle(CircleArgs),
     Tilt(TiltArgs),
+    /// A tilting-platform test: each wheel's load against the tilt, the
+    /// events marked (`-platform`).
+    Platform(PlatformArgs),
 }
 
 /// The circle study: top view (`-top-view`), SI_roll heatmap over angular
@@ -70,9 +73,29 @@ struct TiltArgs {
     /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
     #[arg(long)]
     vehicle: PathBuf,
-    /// Step between headings, degrees, from 0.1 to 90 (at most 3600 headings).
+    /// Step between headings, degrees, from 1 to 90 (at most 360 headings:
+    /// each is a continuation of the statics core).
     #[arg(long, default_value_t = 2.0)]
     heading_step: f64,
+    #[command(flatten)]
+    out: OutArgs,
+}
+
+/// Loads against tilt on a tilting platform (`-platform`).
+#[derive(Debug, clap::Args)]
+struct PlatformArgs {
+    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
+    #[arg(long)]
+    vehicle: PathBuf,
+    /// Heading on the deck from its uphill direction, degrees.
+    #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
+    rotation: f64,
+    /// Plate heights under rear left, rear right, front left, front right, m.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    plates: Option<Vec<f64>>,
+    /// Tyre-ground friction coefficient, above 0 and at most 10.
+    #[arg(long)]
+    friction: Option<f64>,
     #[command(flatten)]
     out: OutArgs,
 }
@@ -102,6 +125,7 @@ pub fn run(args: &Args) -> Result<()> {
     let written = match &args.what {
         What::Circle(a) => run_circle(a)?,
         What::Tilt(a) => run_tilt(a)?,
+        What::Platform(a) => run_platform(a)?,
     };
     report_written(&written);
     Ok(())
@@ -187,6 +211,59 @@ fn run_tilt(a: &TiltArgs) -> Result<Vec<PathBuf>> {
         &format!("{}-stability-map", stem(&a.vehicle)),
         &fig,
         Size::MAP,
+        a.out.format,
+    )
+}
+
+fn run_platform(a: &PlatformArgs) -> Result<Vec<PathBuf>> {
+    if !a.rotation.is_finite() {
+        anyhow::bail!("--rotation must be a finite number of degrees");
+    }
+    crate::commands::circle::check_friction(a.friction)?;
+    let plates = match a.plates.as_deref() {
+        None => [0.0; 4],
+        Some(&[p0, p1, p2, p3]) => [p0, p1, p2, p3],
+        Some(p) => anyhow::bail!("--plates: four heights are needed (rear left, rear right, front left, front right), {} given", p.len()),
+    };
+    let file = vehicle_io::load(&a.vehicle)?;
+    let mut steps = Vec::new();
+    let r = tipover::scenarios::platform::platform_test(
+        &file.vehicle,
+        &file.contacts,
+        a.rotation.to_radians(),
+        plates,
+        a.friction,
+        |s| steps.push(s),
+    )
+    .map_err(|e| vehicle_io::explain(&a.vehicle, &file, "platform test", e.into()))?;
+    let tyres = ["rl", "rr", "fl", "fr"];
+    let events = r
+        .overturn
+        .events()
+        .iter()
+        .flatten()
+        .map(|e| {
+            let label = match e.kind {
+                tipover::mechanics::EventKind::Lift(i) => format!("lift {}", tyres[i]),
+                k => k.name().to_string(),
+            };
+            (label, e.angle_rad.to_degrees())
+        })
+        .collect();
+    let fig = tipover_plot::PlatformLoads::new(
+        format!(
+            "{}: tilting platform, heading {} deg",
+            file.name, a.rotation
+        ),
+        steps.iter().map(|s| s.tilt_rad.to_degrees()).collect(),
+        steps.iter().map(|s| s.loads_n).collect(),
+        events,
+    )?;
+    write_figure(
+        &a.out.out_dir,
+        &format!("{}-platform", stem(&a.vehicle)),
+        &fig,
+        Size::WIDE,
         a.out.format,
     )
 }
@@ -366,7 +443,9 @@ pub fn map_series(
     contacts: &ContactSpec,
     step_deg: f64,
 ) -> Result<MapSeries> {
-    check_figure_step(step_deg, "--heading-step")?;
+    if !(crate::commands::tilt::MIN_HEADING_STEP_DEG..=90.0).contains(&step_deg) {
+        anyhow::bail!("--heading-step {}: the step must be at least {} and at most 90 degrees (each heading is a continuation of the statics core)", crate::output::shown(step_deg), crate::commands::tilt::MIN_HEADING_STEP_DEG);
+    }
     let n = (360.0 / step_deg - 1e-9).ceil() as usize;
     let headings_deg: Vec<f64> = (0..n).map(|i| i as f64 * step_deg).collect();
     let map = crate::commands::tilt::map(vehicle, contacts, &headings_deg, None)

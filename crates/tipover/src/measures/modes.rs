@@ -18,6 +18,8 @@
 //! through which g must turn for g . v to vanish; the part is the body that
 //! turns most.
 
+#![allow(clippy::needless_range_loop)]
+
 use glam::{DMat3, DVec3};
 
 use crate::mechanics::equilibrium::{body_rotation, world, Equilibrium};
@@ -266,7 +268,7 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
         let g0v = g0.dot(v);
         // A mode that does not raise the centre of gravity under the
         // normal part of gravity is no tipping (a yaw, a roll along).
-        if !(g0v < -1e-6 * g0.length() * v.length()) {
+        if !(g0v < -1e-3 * g0.length() * v.length()) {
             continue;
         }
         let vh = v.normalize();

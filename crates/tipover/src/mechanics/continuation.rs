@@ -335,7 +335,7 @@ pub fn overturn<G: Ground + ?Sized>(
                         nf += 1;
                     }
                 }
-                found[..nf].sort_by(|x, y| x.0.total_cmp(&y.0));
+                found[..nf].sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
                 for (_, e) in found[..nf].iter() {
                     if let Some(e) = e {
                         push(&mut out, *e);

@@ -555,7 +555,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             };
             state.anchors.cop[i] = lam;
             let a = state.anchors.tyres[i].get_or_insert(ground);
-            if lam != old {
+            if (lam - old).abs() > 0.0 {
                 // The centre of pressure moved along the segment: the grip
                 // moves with it and keeps its tangential stretch, so that
                 // the force does not jump.

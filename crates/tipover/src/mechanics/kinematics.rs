@@ -74,8 +74,8 @@ pub(crate) fn add_differential(
 
 /// True when the vehicle's joint can act only through friction: in the
 /// reference configuration on level ground, with any one tyre lifted, the
-/// other three tyres' conditions (normal and tangential, at their contact
-/// centres) leave no motion that turns the joint. A pivoting axle on braked
+/// other three tyres' normal conditions and the braked ones' grip (at their
+/// contact centres) leave no motion that turns the joint. A pivoting axle on braked
 /// wheels, or a roll joint between two braked axles, is held so: friction
 /// decides the answer and there is no friction-free one.
 pub fn joint_held_by_friction(model: &Model) -> bool {
@@ -93,14 +93,13 @@ pub fn joint_held_by_friction(model: &Model) -> bool {
             }
             let t = &model.tyres[i];
             let p = world(model, &c, t.body, t.centre_m());
-            add_contact(&mut g, model, &c, i, p, n);
-        }
-        for axle in 0..2 {
-            let (li, ri) = (2 * axle, 2 * axle + 1);
-            if model.tyres[li].wheels == Wheels::Differential && released != li && released != ri {
-                let pl = world(model, &c, model.tyres[li].body, model.tyres[li].centre_m());
-                let pr = world(model, &c, model.tyres[ri].body, model.tyres[ri].centre_m());
-                add_differential(&mut g, model, &c, axle, [pl, pr], n);
+            // Only a braked wheel's grip counts as friction holding the
+            // joint; a rolling or differential wheel lets it move (a steered
+            // wheel's sideways grip gives way as the tyre deflects).
+            if t.wheels == Wheels::Braked {
+                add_contact(&mut g, model, &c, i, p, n);
+            } else {
+                add_outer(&mut g, &row(model, &c, t.body, p, n), 1.0);
             }
         }
         let (basis, count) = null_space(&g, dof, NULL_TOL);

@@ -19,6 +19,10 @@
 //! the deflection under the whole weight is a millionth of the vehicle's
 //! size, so angles differ from the rigid limit by about a micro-radian.
 
+// Small dense numerics read best indexed: the loops below run over the
+// coordinates of fixed-size vectors and matrices.
+#![allow(clippy::needless_range_loop)]
+
 pub mod continuation;
 pub mod equilibrium;
 pub mod kinematics;

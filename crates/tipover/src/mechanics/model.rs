@@ -231,10 +231,8 @@ impl Model {
                 let s = c.spec();
                 bodies[0].mass_kg = s.mass_kg;
                 bodies[0].cg_m = DVec3::new(s.cg.forward_m, s.cg.left_m, s.cg.height_m);
-                let mut n = 0;
-                for t in c.tanks.iter().flatten() {
+                for (n, t) in c.tanks.iter().flatten().enumerate() {
                     bodies[0].tanks[n] = Some(place_tank(t, DVec2::ZERO, DVec2::X));
-                    n += 1;
                 }
                 if let Some(p) = s.front_axle.pivot {
                     joint = Some(Revolute {

@@ -238,7 +238,8 @@ proptest! {
         let model = c.evaluator().model();
         let n = v.mass_kg() * -g.z;
         let total: f64 = eq.loads_n.iter().sum();
-        prop_assert!((total - n).abs() < 1e-6 * n, "{total} vs {n}");
+        // The contacts' smooth onset (about 1e-6 of the load) shifts it.
+        prop_assert!((total - n).abs() < 1e-5 * n, "{total} vs {n}");
         prop_assert!(eq.loads_n.iter().all(|x| *x >= 0.0));
         let mut moment = glam::DVec2::ZERO;
         for i in 0..4 {
@@ -249,7 +250,9 @@ proptest! {
         let p = moment / total;
         let cg = eq.cg_m;
         let want = cg.truncate() + g.truncate() * (cg.z / -g.z);
-        prop_assert!((p - want).length() < 1e-6 * model_size(&c), "{p} vs {want}");
+        // The contacts' smooth onset (about a millionth of the vehicle's
+        // size) moves where the loads act by that much.
+        prop_assert!((p - want).length() < 1e-5 * model_size(&c), "{p} vs {want}");
     }
 
     /// Zero speed and acceleration give exactly the static result.
