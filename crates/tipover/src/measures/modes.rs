@@ -166,7 +166,20 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
         if keep.count_ones() < 2 {
             continue;
         }
-        let (basis, count) = null_space(&rows_of(keep), dof, NULL_TOL);
+        let gram = rows_of(keep);
+        // Most kept sets hold the vehicle fast (no null space): a Cholesky
+        // factorisation, with a small shift for rounding, says so cheaply.
+        if nfree == 0 {
+            let scale = (0..dof).map(|i| gram[i][i]).fold(0.0f64, f64::max);
+            let mut shifted = gram;
+            for (i, row) in shifted.iter_mut().enumerate().take(dof) {
+                row[i] -= NULL_TOL * 10.0 * scale;
+            }
+            if crate::mechanics::linalg::cholesky_solve(&shifted, &[0.0; N], dof).is_some() {
+                continue;
+            }
+        }
+        let (basis, count) = null_space(&gram, dof, NULL_TOL);
         if count <= nfree || count > nfree + 3 {
             continue;
         }
