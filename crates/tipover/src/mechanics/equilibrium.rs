@@ -728,7 +728,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 accepted = self.line_search(state, g, e, &grad, sd, w * l);
             }
             if !accepted {
-                if gmax < 1e3 * tol {
+                if gmax < 10.0 * tol {
                     // Rounding is all that is left.
                     return Ok(self.finish(state, &detail, iter));
                 }
@@ -765,12 +765,20 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 config: self.apply(&state.config, &step),
                 ..*state
             };
-            let Ok((e2, _, _)) = self.eval(&trial, g) else {
+            let Ok((e2, q2, _)) = self.eval(&trial, g) else {
                 return false;
             };
             let predicted = dot(grad, &step);
             let slack = 1e-13 * (e.abs() + scale_j);
             if e2 <= e + 1e-4 * predicted + slack {
+                state.config = trial.config;
+                return true;
+            }
+            // Near the minimum the energy's rounding hides the descent: a
+            // Newton step that shrinks the gradient within a little more
+            // rounding is taken.
+            let g2 = self.scaled_gradient(&q2);
+            if e2 <= e + 1e3 * slack && dot(&g2, &g2) < 0.81 * dot(grad, grad) {
                 state.config = trial.config;
                 return true;
             }

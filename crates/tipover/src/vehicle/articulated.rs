@@ -151,7 +151,9 @@ impl Articulated {
             self.spec.front.joint_to_axle_m,
         );
         let oj = sqrt(r * r + lb * lb);
-        let theta = atan(lb / r) + asin(lf / oj);
+        // At the minimum radius rounding can put the angle an ulp past the
+        // limit it was computed from.
+        let theta = (atan(lb / r) + asin(lf / oj)).min(self.spec.max_articulation_rad);
         Ok(theta.copysign(radius_m))
     }
 

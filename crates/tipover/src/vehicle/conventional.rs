@@ -198,9 +198,12 @@ impl Conventional {
         }
         let l = self.spec.wheelbase_m;
         let k = self.kingpin_y_m();
+        // At the minimum radius rounding can put the inner wheel an ulp past
+        // the limit it was computed from.
+        let max = self.spec.max_steer_rad;
         Ok(WheelSteer {
-            left_rad: atan(l / (radius_m - k)),
-            right_rad: atan(l / (radius_m + k)),
+            left_rad: atan(l / (radius_m - k)).clamp(-max, max),
+            right_rad: atan(l / (radius_m + k)).clamp(-max, max),
         })
     }
 
