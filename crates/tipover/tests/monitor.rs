@@ -154,22 +154,8 @@ fn on_the_circle_at_speed_the_dynamic_index_shows_the_centripetal_effect_and_the
     // v^2 / r = 1.8 m/s^2 outward, 0.18 g: about 14 points of SI_roll.
     assert!(largest_effect > 10.0, "{largest_effect}");
 
-    // Without the speed the centripetal acceleration is taken for gravity and
-    // the static index is wrong by more than the tolerance: the compensation matters.
-    let trace = Trace::new(&vehicle, scenario, sensor(mounting), RATE_HZ, 30.0, 2).unwrap();
-    let mut m = Monitor::new(&vehicle, config).unwrap();
-    let worst = trace
-        .map(|p| {
-            let out = m.update(&Sample {
-                speed_m_s: None,
-                ..p.sample
-            });
-            let sim = setup.evaluate(slope, p.truth.phi_rad.unwrap()).unwrap();
-            (out.static_index.unwrap().si_roll_pct - sim.si_roll).abs()
-        })
-        .skip(1000)
-        .fold(0.0, f64::max);
-    assert!(worst > 3.0 * CIRCLE_SI_TOL_PCT, "{worst}");
+    // Without the speed the turn is taken from the articulation and the yaw
+    // rate, or flagged: `turning_without_a_speed_...` below.
 }
 
 /// First time at which the truth's static index falls below `si_pct`.
@@ -305,6 +291,7 @@ fn still_sample(t_s: f64) -> Sample {
         gyro_rad_s: DVec3::ZERO,
         speed_m_s: Some(0.0),
         articulation_rad: Some(0.0),
+        steer_rad: None,
     }
 }
 
@@ -321,7 +308,9 @@ fn inject(bad: Sample, resume_s: f64, expected: Fault) {
         );
     }
     let out = m.update(&bad);
-    assert_eq!(out.level, Level::SensorFault);
+    // The fault is reported beside the level, which holds.
+    assert_eq!(out.level, Level::Safe);
+    assert_eq!(out.fault, Some(expected), "{out:?}");
     assert_eq!(out.reason, Reason::Fault(expected), "{out:?}");
     let n = config.recovery_samples as usize;
     let outs: Vec<Output> = (0..n + 5)
@@ -330,11 +319,12 @@ fn inject(bad: Sample, resume_s: f64, expected: Fault) {
     // A gap's own sample is the fault; the others are rejected and the next
     // good ones recover.
     for o in &outs[..n] {
-        assert_eq!(o.level, Level::SensorFault, "{o:?}");
+        assert!(o.fault.is_some(), "{o:?}");
         assert!(matches!(o.reason, Reason::Recovering(_)), "{o:?}");
     }
     for o in &outs[n..] {
         assert_eq!(o.level, Level::Safe, "{o:?}");
+        assert_eq!(o.fault, None, "{o:?}");
         assert!((o.static_index.unwrap().si_roll_pct - 100.0).abs() < 1e-6);
     }
 }
@@ -368,9 +358,8 @@ fn a_nan_timestamp_speed_or_articulation_is_a_fault() {
 
 #[test]
 fn saturated_readings_are_faults_and_recover() {
-    let mut a = still_sample(1.0);
-    a.accel_m_s2.z = RANGE.accel_full_scale_m_s2;
-    inject(a, 1.0, Fault::Saturated(Channel::Accelerometer));
+    // A saturated accelerometer alone is ridden through on the gyroscope:
+    // `a_saturated_accelerometer_burst_is_ridden_through_on_the_gyroscope`.
     let mut g = still_sample(1.0);
     g.gyro_rad_s.x = -RANGE.gyro_full_scale_rad_s;
     inject(g, 1.0, Fault::Saturated(Channel::Gyroscope));
@@ -497,12 +486,449 @@ mod arbitrary {
                     gyro_rad_s: DVec3::new(v[3], v[4], v[5]),
                     speed_m_s: Some(speed),
                     articulation_rad: Some(art),
+                    steer_rad: Some(art),
                 };
                 let out = m.update(&s);
                 if !(t.is_finite() && v.iter().all(|x| x.is_finite()) && speed.is_finite() && art.is_finite()) {
-                    prop_assert_eq!(out.level, Level::SensorFault);
+                    prop_assert!(out.fault.is_some());
                 }
+                prop_assert!(all_finite(&out), "{:?}", out);
             }
         }
     }
+}
+
+// ----- issue 9: fail safe under bad input -----
+
+/// Every number in an output is finite.
+fn all_finite(o: &Output) -> bool {
+    let idx = |i: Option<tipover::monitor::IndexReading>| i.is_none_or(|i| i.is_finite());
+    let opt = |x: Option<f64>| x.is_none_or(f64::is_finite);
+    let fault_ok = match o.fault {
+        Some(Fault::Gap { dt_s }) => dt_s.is_finite(),
+        Some(Fault::TimeBackwards { back_s }) => back_s.is_finite(),
+        Some(Fault::ArticulationOutOfRange { angle_rad }) => angle_rad.is_finite(),
+        _ => true,
+    };
+    o.t_s.is_finite()
+        && o.tilt
+            .is_none_or(|t| t.roll_rad.is_finite() && t.pitch_rad.is_finite())
+        && idx(o.static_index)
+        && idx(o.dynamic_index)
+        && opt(o.si_pct)
+        && opt(o.si_rate_pct_s)
+        && opt(o.time_to_danger_s)
+        && o.gyro_bias_rad_s.is_finite()
+        && fault_ok
+}
+
+fn standing(t_s: f64, roll_rad: f64) -> Sample {
+    Sample {
+        accel_m_s2: DVec3::new(0.0, roll_rad.sin(), roll_rad.cos()) * STANDARD_GRAVITY_M_S2,
+        ..still_sample(t_s)
+    }
+}
+
+/// A roll (right side down) whose static index is between 0 and 15 %.
+fn danger_roll_rad(vehicle: &Vehicle) -> f64 {
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    (0..900)
+        .map(|i| deg(i as f64 * 0.1))
+        .find(|&r| {
+            let mut m = Monitor::new(vehicle, config).unwrap();
+            m.update(&standing(0.0, r))
+                .si_pct
+                .is_some_and(|si| si < 15.0)
+        })
+        .unwrap()
+}
+
+#[test]
+fn a_clock_restarting_at_zero_in_danger_keeps_danger() {
+    let vehicle = articulated();
+    let roll = danger_roll_rad(&vehicle);
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    for i in 0..300 {
+        m.update(&standing(10.0 + i as f64 / RATE_HZ, roll));
+    }
+    assert_eq!(m.update(&standing(13.0, roll)).level, Level::Danger);
+    // The sensor restarts and counts from zero again, still tilted.
+    for i in 0..100 {
+        let o = m.update(&standing(i as f64 / RATE_HZ, roll));
+        assert_eq!(o.level, Level::Danger, "{o:?}");
+    }
+}
+
+#[test]
+fn a_fault_in_danger_holds_danger_through_the_recovery() {
+    let vehicle = articulated();
+    let roll = danger_roll_rad(&vehicle);
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    for i in 0..300 {
+        m.update(&standing(i as f64 / RATE_HZ, roll));
+    }
+    let mut bad = standing(3.0, roll);
+    bad.accel_m_s2.y = f64::NAN;
+    let o = m.update(&bad);
+    assert_eq!(o.level, Level::Danger);
+    assert_eq!(o.fault, Some(Fault::NotFinite(Channel::Accelerometer)));
+    // Level data, but not yet trusted: Danger holds while recovering.
+    let n = config.recovery_samples as usize;
+    for i in 0..n {
+        let o = m.update(&standing(3.0 + i as f64 / RATE_HZ, 0.0));
+        assert_eq!(o.level, Level::Danger, "{o:?}");
+        assert!(o.fault.is_some(), "{o:?}");
+    }
+    // A gap in Danger holds it too.
+    let o = m.update(&standing(60.0, 0.0));
+    assert!(matches!(o.fault, Some(Fault::Gap { .. })), "{o:?}");
+    assert_eq!(o.level, Level::Danger, "{o:?}");
+}
+
+#[test]
+fn recovering_data_may_raise_the_level() {
+    let vehicle = articulated();
+    let roll = danger_roll_rad(&vehicle);
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    for i in 0..100 {
+        m.update(&standing(i as f64 / RATE_HZ, 0.0));
+    }
+    // A gap, then the vehicle is found tilted: Danger at once, not after the recovery.
+    let o = m.update(&standing(5.0, roll));
+    assert!(matches!(o.fault, Some(Fault::Gap { .. })), "{o:?}");
+    assert_eq!(o.level, Level::Danger, "{o:?}");
+}
+
+#[test]
+fn the_subnormal_sample_of_the_issue_gives_finite_outputs_and_the_rate_recovers() {
+    let vehicle = articulated();
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    // `tipover monitor` with the line 0,0,9.80665,1e-320,0,0,0.
+    let first = Sample {
+        t_s: 0.0,
+        accel_m_s2: DVec3::new(0.0, STANDARD_GRAVITY_M_S2, 1e-320),
+        gyro_rad_s: DVec3::ZERO,
+        speed_m_s: None,
+        articulation_rad: None,
+        steer_rad: None,
+    };
+    let o = m.update(&first);
+    assert!(all_finite(&o), "{o:?}");
+    // Later samples, upright: the rate of the index is finite again.
+    let mut last = o;
+    for i in 1..500 {
+        last = m.update(&Sample {
+            speed_m_s: None,
+            articulation_rad: None,
+            ..standing(i as f64 / RATE_HZ, 0.0)
+        });
+        assert!(all_finite(&last), "{last:?}");
+    }
+    assert!(last.si_rate_pct_s.is_some_and(f64::is_finite), "{last:?}");
+}
+
+#[test]
+fn lying_on_its_side_for_eighty_seconds_keeps_every_output_finite() {
+    let vehicle = articulated();
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    let side = |t_s: f64| Sample {
+        accel_m_s2: DVec3::new(0.0, STANDARD_GRAVITY_M_S2, 0.0),
+        ..still_sample(t_s)
+    };
+    let n = 100 + 8000;
+    for i in 0..n {
+        let t = i as f64 / RATE_HZ;
+        let o = m.update(&if i < 100 { still_sample(t) } else { side(t) });
+        assert!(all_finite(&o), "{o:?}");
+        if i > 200 {
+            assert_eq!(o.level, Level::Danger, "{o:?}");
+        }
+    }
+    // Upright again: the predictive warning works (the rate is a number).
+    let mut last = None;
+    for i in n..n + 1000 {
+        let o = m.update(&still_sample(i as f64 / RATE_HZ));
+        assert!(all_finite(&o), "{o:?}");
+        last = Some(o);
+    }
+    assert!(last.unwrap().si_rate_pct_s.is_some_and(f64::is_finite));
+}
+
+#[test]
+fn a_saturated_accelerometer_burst_is_ridden_through_on_the_gyroscope() {
+    let vehicle = articulated();
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    for i in 0..300 {
+        m.update(&standing(i as f64 / RATE_HZ, 0.0));
+    }
+    // 200 ms of a clipped accelerometer while the body rolls 2 deg at 10 deg/s.
+    let rate = deg(10.0);
+    for i in 0..20 {
+        let t = 3.0 + i as f64 / RATE_HZ;
+        let mut s = standing(t, 0.0);
+        s.accel_m_s2 = DVec3::new(
+            0.0,
+            RANGE.accel_full_scale_m_s2,
+            RANGE.accel_full_scale_m_s2,
+        );
+        s.gyro_rad_s.x = rate;
+        let o = m.update(&s);
+        assert_eq!(o.fault, None, "{o:?}");
+        assert_eq!(
+            o.degraded,
+            Some(tipover::monitor::Degraded::AccelerometerSaturated),
+            "{o:?}"
+        );
+        assert!(o.tilt.is_some() && o.static_index.is_some(), "{o:?}");
+        assert!(all_finite(&o), "{o:?}");
+    }
+    // Good data again: no gap, no reset, the rolled attitude carried through.
+    let o = m.update(&standing(3.2, deg(2.0)));
+    assert_eq!((o.fault, o.degraded), (None, None), "{o:?}");
+    let roll = o.tilt.unwrap().roll_rad;
+    assert!((roll - deg(2.0)).abs() < deg(0.3), "{}", roll.to_degrees());
+}
+
+#[test]
+fn duplicate_timestamps_are_counted_and_skipped_not_faults() {
+    let vehicle = articulated();
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    for i in 0..200 {
+        let t = i as f64 / RATE_HZ;
+        let a = m.update(&still_sample(t));
+        let b = m.update(&still_sample(t));
+        for o in [a, b] {
+            assert_eq!(o.fault, None, "{o:?}");
+            assert_eq!(o.level, Level::Safe, "{o:?}");
+        }
+        assert_eq!(b.reason, Reason::Duplicate);
+        assert_eq!(b.duplicates, i + 1);
+    }
+    assert_eq!(m.duplicates(), 200);
+}
+
+/// Largest roll error, deg, of the tilt trace of `tipover imu-sim --scenario
+/// tilt` (seed 1) after `from_s`, with the given integral gains.
+fn tilt_trace_roll_error_deg(ki: f64, startup_ki: f64, from_s: f64, to_s: f64) -> f64 {
+    let vehicle = articulated();
+    let scenario = Scenario::Tilt(TiltTable {
+        start_slope_rad: 0.0,
+        still_s: 3.0,
+        rate_rad_s: deg(1.0),
+        heading_rad: deg(90.0),
+        max_slope_rad: deg(20.0),
+    });
+    let trace = Trace::new(
+        &vehicle,
+        scenario,
+        sensor(SensorMounting::ALIGNED),
+        RATE_HZ,
+        20.0,
+        1,
+    )
+    .unwrap();
+    let mut config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    config.attitude.ki_rad_s2 = ki;
+    config.attitude.startup_ki_rad_s2 = startup_ki;
+    replay(&vehicle, config, trace)
+        .iter()
+        .filter(|(p, _)| p.sample.t_s >= from_s && p.sample.t_s <= to_s)
+        .map(|(p, o)| {
+            (o.tilt.unwrap().roll_rad - p.truth.tilt.roll_rad)
+                .abs()
+                .to_degrees()
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_integral_term_shrinks_the_start_up_roll_error() {
+    let before = tilt_trace_roll_error_deg(0.0, 0.0, 1.0, 3.0);
+    let a = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE).attitude;
+    let after = tilt_trace_roll_error_deg(a.ki_rad_s2, a.startup_ki_rad_s2, 1.0, 3.0);
+    let late_before = tilt_trace_roll_error_deg(0.0, 0.0, 3.0, 20.0);
+    let late_after = tilt_trace_roll_error_deg(a.ki_rad_s2, a.startup_ki_rad_s2, 3.0, 20.0);
+    eprintln!(
+        "largest roll error 1-3 s: {before:.3} deg without the integral term, {after:.3} with"
+    );
+    eprintln!("largest roll error 3-20 s: {late_before:.3} deg without, {late_after:.3} with");
+    assert!(after < 0.7 * before, "{before} {after}");
+    assert!(late_after <= late_before, "{late_before} {late_after}");
+}
+
+#[test]
+fn on_a_circle_the_bias_is_learnt_while_moving() {
+    let vehicle = articulated();
+    let scenario = Scenario::Circle(CircleDrive {
+        slope_rad: deg(10.0),
+        radius_m: 8.0,
+        speed_m_s: 2.0,
+        start_phi_rad: 0.0,
+    });
+    let run = |ki: f64, startup_ki: f64| {
+        let trace = Trace::new(
+            &vehicle,
+            scenario,
+            sensor(SensorMounting::ALIGNED),
+            RATE_HZ,
+            60.0,
+            3,
+        )
+        .unwrap();
+        let mut config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+        config.attitude.ki_rad_s2 = ki;
+        config.attitude.startup_ki_rad_s2 = startup_ki;
+        let out = replay(&vehicle, config, trace);
+        let tail: Vec<f64> = out
+            .iter()
+            .filter(|(p, _)| p.sample.t_s >= 40.0)
+            .map(|(p, o)| (o.tilt.unwrap().roll_rad - p.truth.tilt.roll_rad).to_degrees())
+            .collect();
+        tail.iter().map(|e| e.abs()).sum::<f64>() / tail.len() as f64
+    };
+    let before = run(0.0, 0.0);
+    let a = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE).attitude;
+    let after = run(a.ki_rad_s2, a.startup_ki_rad_s2);
+    eprintln!("mean roll error on the circle after 40 s: {before:.3} deg without, {after:.3} with");
+    assert!(after < 0.5 * before, "{before} {after}");
+}
+
+#[test]
+fn turning_without_a_speed_uses_the_articulation_or_says_the_attitude_is_degraded() {
+    let vehicle = articulated();
+    // 0.4 rad/s of yaw: 3 m/s on a 7.5 m radius.
+    let scenario = Scenario::Circle(CircleDrive {
+        slope_rad: 0.0,
+        radius_m: 7.5,
+        speed_m_s: 3.0,
+        start_phi_rad: 0.0,
+    });
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let worst = |strip: fn(Sample) -> Sample| {
+        let trace = Trace::new(
+            &vehicle,
+            scenario,
+            sensor(SensorMounting::ALIGNED),
+            RATE_HZ,
+            20.0,
+            4,
+        )
+        .unwrap();
+        let mut m = Monitor::new(&vehicle, config).unwrap();
+        // Standing level for 5 s before the turn begins, the gyroscope with
+        // the sensor's bias.
+        for i in 0..500 {
+            let mut s = standing(-5.0 + i as f64 / RATE_HZ, 0.0);
+            s.gyro_rad_s = sensor(SensorMounting::ALIGNED).gyro_bias_rad_s;
+            m.update(&s);
+        }
+        let mut worst: f64 = 0.0;
+        let mut degraded = 0;
+        for p in trace {
+            let o = m.update(&strip(p.sample));
+            if p.sample.t_s > 2.0 {
+                worst = worst.max((o.tilt.unwrap().roll_rad - p.truth.tilt.roll_rad).abs());
+                degraded +=
+                    usize::from(o.degraded == Some(tipover::monitor::Degraded::TurnWithoutSpeed));
+            }
+        }
+        (worst.to_degrees(), degraded)
+    };
+    // The articulation read gives the radius, the yaw rate the speed.
+    let (with_articulation, flagged) = worst(|s| Sample {
+        speed_m_s: None,
+        ..s
+    });
+    assert!(with_articulation < 0.5, "{with_articulation}");
+    assert_eq!(flagged, 0);
+    // Nothing: flagged for the whole turn, and no longer the 4.5 deg false roll.
+    let (bare, flagged) = worst(|s| Sample {
+        speed_m_s: None,
+        articulation_rad: None,
+        ..s
+    });
+    eprintln!("largest roll error turning for 20 s: {with_articulation:.2} deg with the articulation, {bare:.2} with nothing");
+    assert!(flagged > 1700, "{flagged}");
+    assert!(bare < 1.0, "{bare}");
+}
+
+#[test]
+fn a_conventional_tractor_s_steering_angle_gives_the_speed() {
+    // Steady left turn on level ground: 3 m/s, 0.4 rad/s, radius 7.5 m.
+    let vehicle = conventional();
+    let Vehicle::Conventional(c) = &vehicle else {
+        unreachable!()
+    };
+    let (v, r) = (3.0, 7.5);
+    let yaw = v / r;
+    let steer = (c.spec().wheelbase_m / r).atan();
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    let mut last = None;
+    for i in 0..1000 {
+        // Specific force: 1 g up and v * yaw toward the centre (left, +y).
+        let o = m.update(&Sample {
+            t_s: i as f64 / RATE_HZ,
+            accel_m_s2: DVec3::new(0.0, v * yaw, STANDARD_GRAVITY_M_S2),
+            gyro_rad_s: DVec3::new(0.0, 0.0, yaw),
+            speed_m_s: None,
+            articulation_rad: None,
+            steer_rad: Some(steer),
+        });
+        last = Some(o);
+    }
+    let o = last.unwrap();
+    assert_eq!(o.degraded, None);
+    assert!(o.tilt.unwrap().roll_rad.abs() < deg(0.2), "{o:?}");
+    // Beyond the vehicle's limit the reading is a fault.
+    let o = m.update(&Sample {
+        t_s: 10.0,
+        steer_rad: Some(deg(89.0)),
+        ..still_sample(10.0)
+    });
+    assert_eq!(o.fault, Some(Fault::OutOfRange(Channel::Steering)));
+}
+
+#[test]
+fn extreme_finite_readings_are_faults_or_handled_and_outputs_stay_finite() {
+    let vehicle = articulated();
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    let mut t = 0.0;
+    for (i, x) in [
+        1e-320,
+        -1e-320,
+        1e308,
+        -1e308,
+        f64::MIN_POSITIVE,
+        1e-10,
+        0.0,
+    ]
+    .into_iter()
+    .cycle()
+    .take(700)
+    .enumerate()
+    {
+        t += if i % 7 == 0 { 1e-320 } else { 0.01 };
+        let mut s = still_sample(t);
+        match i % 5 {
+            0 => s.accel_m_s2.z = x,
+            1 => s.gyro_rad_s.x = x,
+            2 => s.speed_m_s = Some(x),
+            3 => s.accel_m_s2 = DVec3::splat(x),
+            _ => s.t_s = x,
+        }
+        let o = m.update(&s);
+        assert!(all_finite(&o), "{s:?} {o:?}");
+    }
+    let mut s = still_sample(t + 0.01);
+    s.speed_m_s = Some(1e300);
+    assert_eq!(m.update(&s).fault, Some(Fault::OutOfRange(Channel::Speed)));
 }

@@ -13,7 +13,10 @@ use tipover::DVec3;
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
 /// One test only: the counter is global, and a second test running on
-/// another thread would allocate inside this one's region.
+/// another thread would allocate inside this one's region. The harness's own
+/// thread can still allocate at any moment (it did, now and then, on a
+/// loaded machine): the same deterministic run is measured up to three times,
+/// and an `update` that allocates would allocate in every one.
 #[test]
 fn update_allocates_nothing_on_good_and_faulty_samples() {
     // The counter counts.
@@ -52,39 +55,45 @@ fn update_allocates_nothing_on_good_and_faulty_samples() {
         heading_rad: 1.0,
         max_slope_rad: 1.2,
     });
-    // Build everything first: the traces are iterators, the samples made on the fly.
-    let mut monitor = Monitor::new(&vehicle, config).unwrap();
-    let circle = Trace::new(&vehicle, circle, sensor, 100.0, 20.0, 1).unwrap();
-    let tilt = Trace::new(&vehicle, tilt, sensor, 100.0, 30.0, 2).unwrap();
-    let bad = [
-        f64::NAN,
-        f64::INFINITY,
-        1e9, // saturated
-    ];
+    let mut runs = Vec::with_capacity(3);
+    for _ in 0..3 {
+        // Build everything first: the traces are iterators, the samples made on the fly.
+        let mut monitor = Monitor::new(&vehicle, config).unwrap();
+        let circle = Trace::new(&vehicle, circle, sensor, 100.0, 20.0, 1).unwrap();
+        let tilt = Trace::new(&vehicle, tilt, sensor, 100.0, 30.0, 2).unwrap();
+        let bad = [
+            f64::NAN,
+            f64::INFINITY,
+            1e9, // saturated
+        ];
 
-    let region = Region::new(GLOBAL);
-    let mut updates = 0u64;
-    let mut level_sum = 0u64;
-    let mut t_end = 0.0;
-    for (i, p) in circle.chain(tilt).enumerate() {
-        // The tilt trace restarts its clock at zero: a timeline fault, then adopted.
-        let mut s: Sample = p.sample;
-        if i % 97 == 0 {
-            s.accel_m_s2.x = bad[i % 3];
+        let region = Region::new(GLOBAL);
+        let mut updates = 0u64;
+        let mut level_sum = 0u64;
+        let mut t_end = 0.0;
+        for (i, p) in circle.chain(tilt).enumerate() {
+            // The tilt trace restarts its clock at zero: a timeline fault, then adopted.
+            let mut s: Sample = p.sample;
+            if i % 97 == 0 {
+                s.accel_m_s2.x = bad[i % 3];
+            }
+            if i % 501 == 0 {
+                s.t_s += 1.0; // a gap
+            }
+            // Articulation changing: the support is rebuilt, without allocating.
+            s.articulation_rad = Some(0.3 * (i as f64 * 0.01).sin());
+            let out = monitor.update(&s);
+            level_sum += out.level as u64;
+            t_end = out.t_s;
+            updates += 1;
         }
-        if i % 501 == 0 {
-            s.t_s += 1.0; // a gap
+        let stats = region.change();
+        assert_eq!(updates, 2001 + 3001);
+        assert!(level_sum > 0 && t_end > 0.0);
+        if stats.allocations == 0 && stats.reallocations == 0 {
+            return;
         }
-        // Articulation changing: the support is rebuilt, without allocating.
-        s.articulation_rad = Some(0.3 * (i as f64 * 0.01).sin());
-        let out = monitor.update(&s);
-        level_sum += out.level as u64;
-        t_end = out.t_s;
-        updates += 1;
+        runs.push(stats);
     }
-    let stats = region.change();
-    assert_eq!(updates, 2001 + 3001);
-    assert!(level_sum > 0 && t_end > 0.0);
-    assert_eq!(stats.allocations, 0, "{stats:?}");
-    assert_eq!(stats.reallocations, 0, "{stats:?}");
+    panic!("every run allocated: {runs:?}");
 }

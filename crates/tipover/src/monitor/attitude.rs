@@ -1,6 +1,9 @@
 //! Attitude from gyroscope and accelerometer: a Mahony complementary filter
-//! (Mahony, Hamel, Pflimlin 2008, the proportional form) on a unit quaternion,
-//! with a start-up gain that decays to the nominal one.
+//! (Mahony, Hamel, Pflimlin 2008, the proportional-integral form) on a unit
+//! quaternion, with start-up gains that decay to the nominal ones. The
+//! integral term is the gyroscope bias: `update` returns the correction error
+//! and the caller (the monitor) moves its bias estimate by `-ki * error * dt`,
+//! so that one estimate is learnt both while still and while moving.
 //!
 //! The quaternion is the body-to-world rotation; world z is up. The filter
 //! integrates the bias-corrected body rate and turns the estimate toward the
@@ -50,6 +53,12 @@ pub struct AttitudeGains {
     pub startup_kp_rad_s: f64,
     /// Length of the start-up phase, s.
     pub startup_s: f64,
+    /// Integral gain, rad/s^2 per unit of error: the gyroscope bias moves by
+    /// `-ki * error` per second. Zero turns the integral term off.
+    pub ki_rad_s2: f64,
+    /// Integral gain at start (and restart), decaying linearly to
+    /// `ki_rad_s2` over `startup_s` (>= `ki_rad_s2`).
+    pub startup_ki_rad_s2: f64,
 }
 
 /// Filter state.
@@ -77,15 +86,17 @@ impl Attitude {
     }
 
     /// Start from a measured "up" (body axes, any length > 0), yaw zero.
+    /// An up that is not finite or zero leaves the filter unstarted.
     pub(crate) fn start_from_up(&mut self, up: DVec3) {
+        let Some(up) = up.try_normalize() else {
+            return;
+        };
         let t = Tilt::from_up(up);
-        self.q = Some(DQuat::from_euler(
-            EulerRot::ZYX,
-            0.0,
-            t.pitch_rad,
-            t.roll_rad,
-        ));
-        self.startup_left_s = self.gains.startup_s;
+        let q = DQuat::from_euler(EulerRot::ZYX, 0.0, t.pitch_rad, t.roll_rad);
+        if q.is_finite() {
+            self.q = Some(q);
+            self.startup_left_s = self.gains.startup_s;
+        }
     }
 
     /// Start level (yaw, pitch, roll zero): for tests of convergence.
@@ -100,39 +111,54 @@ impl Attitude {
         self.q.is_some()
     }
 
-    /// Gain now, rad/s.
-    fn kp(&self) -> f64 {
+    /// A gain now: `nominal` after start-up, `startup` at its beginning.
+    fn gain(&self, nominal: f64, startup: f64) -> f64 {
         let g = &self.gains;
         if self.startup_left_s > 0.0 && g.startup_s > 0.0 {
-            g.kp_rad_s + (g.startup_kp_rad_s - g.kp_rad_s) * (self.startup_left_s / g.startup_s)
+            nominal + (startup - nominal) * (self.startup_left_s / g.startup_s)
         } else {
-            g.kp_rad_s
+            nominal
         }
+    }
+
+    /// Integral gain now, rad/s^2.
+    pub(crate) fn ki(&self) -> f64 {
+        self.gain(self.gains.ki_rad_s2, self.gains.startup_ki_rad_s2)
     }
 
     /// One step of `dt_s` with the bias-corrected body rate `rate_rad_s` and,
     /// when trusted, the measured up (specific force less the vehicle's
-    /// acceleration, body axes, any length > 0).
-    pub(crate) fn update(&mut self, rate_rad_s: DVec3, up: Option<DVec3>, dt_s: f64) {
+    /// acceleration, body axes, any length > 0). Returns the correction
+    /// error (measured up x estimated up, body axes) when one was applied.
+    pub(crate) fn update(
+        &mut self,
+        rate_rad_s: DVec3,
+        up: Option<DVec3>,
+        dt_s: f64,
+    ) -> Option<DVec3> {
         let Some(q) = self.q else {
             if let Some(u) = up {
                 self.start_from_up(u);
             }
-            return;
+            return None;
         };
         let mut omega = rate_rad_s;
+        let mut error = None;
         if let Some(u) = up {
             let measured = u.normalize_or_zero();
             let estimated = q.inverse() * DVec3::Z;
             // Turning the estimate about measured x estimated moves the
             // estimated up toward the measured one (d/dt v = v x omega).
-            omega += measured.cross(estimated) * self.kp();
+            let e = measured.cross(estimated);
+            omega += e * self.gain(self.gains.kp_rad_s, self.gains.startup_kp_rad_s);
+            error = e.is_finite().then_some(e);
         }
         let next = (q * DQuat::from_scaled_axis(omega * dt_s)).normalize();
         if next.is_finite() {
             self.q = Some(next);
         }
         self.startup_left_s = (self.startup_left_s - dt_s).max(0.0);
+        error
     }
 
     /// The world's up in body axes (unit).
@@ -149,6 +175,8 @@ mod tests {
         kp_rad_s: 1.0,
         startup_kp_rad_s: 10.0,
         startup_s: 1.0,
+        ki_rad_s2: 0.0,
+        startup_ki_rad_s2: 0.0,
     };
 
     fn tilt(roll_deg: f64, pitch_deg: f64) -> Tilt {

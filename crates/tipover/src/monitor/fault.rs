@@ -1,5 +1,6 @@
-//! Sensor faults: values that are not numbers, saturated readings, gaps, and
-//! timestamps that go backwards; and the timeline that recovers from them.
+//! Sensor faults: values that are not numbers, saturated or out-of-range
+//! readings, gaps, and timestamps that go backwards; repeated timestamps; and
+//! the timeline that recovers from them.
 
 use glam::DVec3;
 
@@ -19,6 +20,8 @@ pub enum Channel {
     Speed = 3,
     /// The articulation angle.
     Articulation = 4,
+    /// The steering angle.
+    Steering = 5,
 }
 
 /// What is wrong with the sensor data.
@@ -49,6 +52,16 @@ pub enum Fault {
         /// The angle read, rad.
         angle_rad: f64,
     },
+    /// A finite reading beyond any physical value (a ground speed above
+    /// [`MAX_SPEED_M_S`], a steering angle beyond the vehicle's limit); the
+    /// sample is ignored.
+    #[error("a {0:?} reading is beyond any physical value")]
+    OutOfRange(Channel),
+    /// Neither the attitude nor the specific force gives a vertical that
+    /// presses the vehicle onto the ground (free fall, or an accelerometer
+    /// that reads nothing): no index.
+    #[error("no vertical: neither the attitude nor the specific force presses the vehicle onto the ground")]
+    NoVertical,
 }
 
 impl Fault {
@@ -61,6 +74,7 @@ impl Fault {
                 Channel::Gyroscope => "not_finite_gyroscope",
                 Channel::Speed => "not_finite_speed",
                 Channel::Articulation => "not_finite_articulation",
+                Channel::Steering => "not_finite_steering",
             },
             Fault::Saturated(c) => match c {
                 Channel::Accelerometer => "saturated_accelerometer",
@@ -70,6 +84,12 @@ impl Fault {
             Fault::Gap { .. } => "gap",
             Fault::TimeBackwards { .. } => "time_backwards",
             Fault::ArticulationOutOfRange { .. } => "articulation_out_of_range",
+            Fault::OutOfRange(c) => match c {
+                Channel::Speed => "speed_out_of_range",
+                Channel::Steering => "steering_out_of_range",
+                _ => "out_of_range",
+            },
+            Fault::NoVertical => "no_vertical",
         }
     }
 
@@ -82,6 +102,8 @@ impl Fault {
             Fault::Gap { .. } => 3,
             Fault::TimeBackwards { .. } => 4,
             Fault::ArticulationOutOfRange { .. } => 5,
+            Fault::OutOfRange(c) => 6 + 10 * *c as u32,
+            Fault::NoVertical => 7,
         }
     }
 }
@@ -104,8 +126,15 @@ fn saturated(v: DVec3, full_scale: f64) -> bool {
     v.abs().max_element() >= full_scale * SATURATION_FRACTION
 }
 
-/// Non-finite and saturated readings, in the order time, accelerometer,
-/// gyroscope, speed, articulation.
+/// The largest ground speed taken as a reading, m/s (360 km/h): anything
+/// faster is a corrupt value, and it would make the turn compensation
+/// overflow.
+pub const MAX_SPEED_M_S: f64 = 100.0;
+
+/// Non-finite, out-of-range and saturated readings, in the order time,
+/// accelerometer, gyroscope, speed, articulation, steering; a saturated
+/// gyroscope before a saturated accelerometer (the monitor rides through the
+/// latter on the gyroscope alone, so it must be the last reported).
 pub(crate) fn check_values(s: &Sample, range: &SensorRange) -> Result<(), Fault> {
     if !s.t_s.is_finite() {
         return Err(Fault::NotFinite(Channel::Time));
@@ -122,11 +151,17 @@ pub(crate) fn check_values(s: &Sample, range: &SensorRange) -> Result<(), Fault>
     if s.articulation_rad.is_some_and(|v| !v.is_finite()) {
         return Err(Fault::NotFinite(Channel::Articulation));
     }
-    if saturated(s.accel_m_s2, range.accel_full_scale_m_s2) {
-        return Err(Fault::Saturated(Channel::Accelerometer));
+    if s.steer_rad.is_some_and(|v| !v.is_finite()) {
+        return Err(Fault::NotFinite(Channel::Steering));
+    }
+    if s.speed_m_s.is_some_and(|v| !(v.abs() <= MAX_SPEED_M_S)) {
+        return Err(Fault::OutOfRange(Channel::Speed));
     }
     if saturated(s.gyro_rad_s, range.gyro_full_scale_rad_s) {
         return Err(Fault::Saturated(Channel::Gyroscope));
+    }
+    if saturated(s.accel_m_s2, range.accel_full_scale_m_s2) {
+        return Err(Fault::Saturated(Channel::Accelerometer));
     }
     Ok(())
 }
@@ -138,6 +173,9 @@ pub(crate) enum Step {
     Start,
     /// The next sample, `dt_s` after the last good one.
     Next { dt_s: f64 },
+    /// The same timestamp as the last good one (within the duplicate
+    /// tolerance): the sample is counted and skipped.
+    Duplicate,
 }
 
 /// The last good timestamp, and a candidate new timeline after the clock went
@@ -148,15 +186,23 @@ pub(crate) struct Timeline {
     last_s: Option<f64>,
     candidate: Option<(f64, u32)>,
     gap_s: f64,
+    duplicate_s: f64,
     adopt_after: u32,
 }
 
+/// A timestamp within this fraction of a nominal period of the last one is a
+/// repeat of it (a logger writing the same stamp twice, or stamps rounded to
+/// the millisecond at 1 kHz): a step this short would make the rate of the
+/// index meaningless (and, for a subnormal step, infinite).
+pub const DUPLICATE_PERIOD_FRACTION: f64 = 0.01;
+
 impl Timeline {
-    pub(crate) fn new(gap_s: f64, adopt_after: u32) -> Self {
+    pub(crate) fn new(period_s: f64, gap_s: f64, adopt_after: u32) -> Self {
         Self {
             last_s: None,
             candidate: None,
             gap_s,
+            duplicate_s: period_s * DUPLICATE_PERIOD_FRACTION,
             adopt_after,
         }
     }
@@ -167,10 +213,15 @@ impl Timeline {
             self.last_s = Some(t_s);
             return Ok(Step::Start);
         };
+        // `t_s - last` can overflow to infinity for finite stamps of opposite
+        // sign near f64::MAX: it is reported capped.
+        if (t_s - last).abs() < self.duplicate_s {
+            return Ok(Step::Duplicate);
+        }
         if t_s > last {
             self.candidate = None;
             self.last_s = Some(t_s);
-            let dt_s = t_s - last;
+            let dt_s = (t_s - last).min(f64::MAX);
             return if dt_s > self.gap_s {
                 Err(Fault::Gap { dt_s })
             } else {
@@ -178,6 +229,7 @@ impl Timeline {
             };
         }
         let run = match self.candidate {
+            Some((c, _)) if (t_s - c).abs() < self.duplicate_s => return Ok(Step::Duplicate),
             Some((c, n)) if t_s > c && t_s - c <= self.gap_s => n + 1,
             _ => 1,
         };
@@ -187,7 +239,9 @@ impl Timeline {
             return Ok(Step::Start);
         }
         self.candidate = Some((t_s, run));
-        Err(Fault::TimeBackwards { back_s: last - t_s })
+        Err(Fault::TimeBackwards {
+            back_s: (last - t_s).min(f64::MAX),
+        })
     }
 
     /// Forget everything: the next sample starts.
@@ -203,7 +257,7 @@ mod tests {
 
     #[test]
     fn a_single_step_back_is_a_fault_and_the_old_timeline_continues() {
-        let mut t = Timeline::new(0.1, 5);
+        let mut t = Timeline::new(0.01, 0.1, 5);
         assert_eq!(t.advance(1.0), Ok(Step::Start));
         assert_eq!(t.advance(1.01), Ok(Step::Next { dt_s: 1.01 - 1.0 }));
         assert!(matches!(t.advance(0.5), Err(Fault::TimeBackwards { .. })));
@@ -212,7 +266,7 @@ mod tests {
 
     #[test]
     fn a_restarted_clock_is_adopted_after_a_run_of_good_samples() {
-        let mut t = Timeline::new(0.1, 3);
+        let mut t = Timeline::new(0.01, 0.1, 3);
         t.advance(10.0).unwrap();
         assert!(t.advance(0.0).is_err());
         assert!(t.advance(0.01).is_err());
@@ -221,8 +275,24 @@ mod tests {
     }
 
     #[test]
+    fn a_repeated_timestamp_is_a_duplicate_not_a_fault() {
+        let mut t = Timeline::new(0.01, 0.05, 3);
+        t.advance(1.0).unwrap();
+        assert_eq!(t.advance(1.0), Ok(Step::Duplicate));
+        assert_eq!(t.advance(1.0 + 1e-320), Ok(Step::Duplicate));
+        assert!(matches!(t.advance(1.01), Ok(Step::Next { .. })));
+    }
+
+    #[test]
+    fn extreme_timestamps_give_finite_steps() {
+        let mut t = Timeline::new(0.01, 0.05, 3);
+        t.advance(-f64::MAX).unwrap();
+        assert_eq!(t.advance(f64::MAX), Err(Fault::Gap { dt_s: f64::MAX }));
+    }
+
+    #[test]
     fn a_gap_is_reported_with_its_length() {
-        let mut t = Timeline::new(0.05, 3);
+        let mut t = Timeline::new(0.01, 0.05, 3);
         t.advance(0.0).unwrap();
         assert_eq!(t.advance(0.5), Err(Fault::Gap { dt_s: 0.5 }));
         assert!(matches!(t.advance(0.51), Ok(Step::Next { .. })));

@@ -2,6 +2,10 @@
 
 use glam::DVec3;
 
+/// Components smaller than this are taken as zero (far below any sensor's
+/// resolution; far above the subnormal range).
+pub(crate) const FLUSH_BELOW: f64 = 1e-200;
+
 /// y' = (x - y) / tau, discretised exactly for a value held over the interval.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct LowPass {
@@ -32,6 +36,10 @@ impl LowPass {
                 y + (x - y) * k
             }
         };
+        // Components decaying toward zero would become subnormal after some
+        // 70 s (exp(-710)): flushed to zero, so that nothing downstream divides
+        // by a subnormal.
+        let y = DVec3::select(y.abs().cmplt(DVec3::splat(FLUSH_BELOW)), DVec3::ZERO, y);
         self.value = Some(y);
         y
     }

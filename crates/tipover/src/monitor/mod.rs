@@ -1,19 +1,31 @@
 //! Real-time monitor: IMU samples in, attitude, stability indices and warnings
 //! out, one sample at a time (SPEC section 9, issue 4).
 //!
-//! [`Monitor::update`] allocates nothing, reads no clock and never panics: a
-//! bad sample gives an [`Output`] with [`Level::SensorFault`] and its reason,
-//! and the monitor recovers when good samples return. The module is `no_std`.
+//! [`Monitor::update`] allocates nothing, reads no clock and never panics, and
+//! every number in its [`Output`] is finite. A bad sample gives an output
+//! whose `fault` names it; the warning `level` is reported beside the fault,
+//! never replaced by it: while data are bad (and while the monitor recovers
+//! after them) the level holds the level of the last valid data, or rises,
+//! but never falls. The module is `no_std`.
 //!
 //! Per sample:
-//! 1. Faults: non-finite and saturated readings are rejected; the timestamp
-//!    must advance, by no more than the gap limit ([`fault`]).
+//! 1. Faults: non-finite, out-of-range and saturated readings are rejected; the
+//!    timestamp must advance, by no more than the gap limit ([`fault`]); a
+//!    repeated timestamp is a duplicate, counted and skipped. A saturated
+//!    accelerometer alone is not rejected: the gyroscope carries the attitude
+//!    through it ([`Degraded::AccelerometerSaturated`]).
 //! 2. Readings turned from sensor to body axes ([`SensorMounting`]).
 //! 3. Gyroscope bias learnt while the vehicle stands still ([`still`]).
-//! 4. Attitude by a Mahony filter ([`attitude`]); with a ground speed, the
-//!    vehicle's own acceleration in a turn (body rate x velocity: speed times
-//!    yaw rate, sideways) is removed from the accelerometer before it is used
-//!    as the reference for "up"; a specific force far from 1 g is not used.
+//! 4. Attitude by a Mahony filter ([`attitude`]), whose integral term also
+//!    moves the bias estimate while the vehicle moves; with a ground speed
+//!    (given, or derived from the yaw rate and the turning radius of the
+//!    articulation or steering angle read), the vehicle's own acceleration in
+//!    a turn (body rate x velocity: speed times yaw rate, sideways) is removed
+//!    from the accelerometer before it is used as the reference for "up"; a
+//!    specific force far from 1 g is not used. With no speed at all, the
+//!    accelerometer is not used while the yaw rate shows a turn, and the
+//!    attitude is flagged [`Degraded::TurnWithoutSpeed`] while the lateral
+//!    specific force shows one too.
 //! 5. Static index: gravity alone along the estimated vertical. Dynamic index:
 //!    the effective gravity, minus the low-passed specific force (gravity less
 //!    the acceleration, as the accelerometer sees it). Both through the
@@ -51,8 +63,10 @@
 //!     gyro_rad_s: DVec3::ZERO,
 //!     speed_m_s: None,
 //!     articulation_rad: None,
+//!     steer_rad: None,
 //! });
 //! assert_eq!(out.level, Level::Safe);
+//! assert_eq!(out.fault, None);
 //! assert!((out.static_index.unwrap().si_roll_pct - 100.0).abs() < 1e-9);
 //! ```
 
@@ -66,12 +80,13 @@ mod trend;
 pub mod warning;
 
 pub use attitude::{AttitudeGains, Tilt};
-pub use fault::{Channel, Fault, SensorRange};
+pub use fault::{Channel, Fault, SensorRange, DUPLICATE_PERIOD_FRACTION, MAX_SPEED_M_S};
 pub use mounting::SensorMounting;
-pub use warning::{Cause, Level, WarningConfig};
+pub use warning::{Cause, Level, WarningConfig, UNKNOWN_LEVEL};
 
 use glam::DVec3;
 
+use crate::math::{cos, sin, sqrt, tan};
 use crate::stability::{EdgeSide, Stability, StabilityError, Support};
 use crate::stance::Pose;
 use crate::vehicle::{KinematicsError, Steering, Vehicle};
@@ -89,6 +104,22 @@ use warning::Warning;
 /// publication's articulated tractor moves by less than 0.1 percentage point
 /// over such a change, well inside the attitude's own uncertainty.
 pub const ARTICULATION_REBUILD_TOL_RAD: f64 = 0.25 * core::f64::consts::PI / 180.0;
+
+/// Sample rates accepted, Hz.
+pub const MIN_SAMPLE_RATE_HZ: f64 = 1.0;
+/// Sample rates accepted, Hz.
+pub const MAX_SAMPLE_RATE_HZ: f64 = 100_000.0;
+
+/// The attitude is started from a specific force of at least this, m/s^2 (0.1
+/// g): below it the accelerometer is in free fall or reads nothing.
+pub const MIN_START_SPECIFIC_FORCE_M_S2: f64 = 0.1 * STANDARD_GRAVITY_M_S2;
+
+/// An estimated up whose body z component is below this (0.57 deg from the
+/// ground plane) and gives no finite index is on its side.
+pub const ON_ITS_SIDE_UP_Z: f64 = 0.01;
+
+/// The predicted time to Danger is reported up to this, s (a day).
+pub const MAX_TIME_TO_DANGER_S: f64 = 86_400.0;
 
 /// A falling index slower than this, percent per second, is not an approach
 /// to Danger (it would take over an hour to lose four points).
@@ -108,6 +139,56 @@ pub struct Sample {
     /// Articulation angle of an articulated tractor, rad, positive with the
     /// front half turned left, when known (ignored for a conventional one).
     pub articulation_rad: Option<f64>,
+    /// Mean steering angle of a conventional tractor's front wheels, rad,
+    /// positive turning left, when known (ignored for an articulated one).
+    /// Checked against the vehicle's limit; used to derive the speed when
+    /// `speed_m_s` is not given.
+    pub steer_rad: Option<f64>,
+}
+
+/// The smallest articulation or steering angle from which a turning radius
+/// (and so a speed from the yaw rate) is derived, rad (1 deg): below it the
+/// radius is hundreds of metres and the yaw rate's noise times it swamps the
+/// speed. The lateral acceleration of such a turn is small anyway.
+pub const MIN_RADIUS_ANGLE_RAD: f64 = core::f64::consts::PI / 180.0;
+
+/// With no speed, a yaw rate above this, rad/s (3 deg/s), is a turn and the
+/// accelerometer is not used for the attitude: a tractor at 10 km/h on a
+/// 50 m radius turns at 0.055 rad/s and sees 0.15 m/s^2 sideways.
+pub const TURN_MIN_YAW_RATE_RAD_S: f64 = 0.05;
+/// With such a turn, a lateral specific force (less gravity's share along
+/// the estimated vertical) beyond this, m/s^2, flags the attitude as
+/// degraded: 0.3 m/s^2 taken as gravity would tilt the vertical by 1.75 deg.
+pub const TURN_MIN_LATERAL_M_S2: f64 = 0.3;
+
+/// What is degraded in an output whose level is still computed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Degraded {
+    /// The accelerometer is saturated: the attitude is carried by the
+    /// gyroscope alone, with no dynamic index; the level may rise, not fall.
+    AccelerometerSaturated,
+    /// A turn (yaw rate and lateral specific force) without any speed,
+    /// given or derived: the accelerometer is not used for the attitude,
+    /// which the gyroscope carries alone.
+    TurnWithoutSpeed,
+}
+
+impl Degraded {
+    /// Lower-case name, for files and tables.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Degraded::AccelerometerSaturated => "accelerometer_saturated",
+            Degraded::TurnWithoutSpeed => "turn_without_speed",
+        }
+    }
+
+    /// A small integer for the C interface (0 is "not degraded").
+    pub fn code(&self) -> u32 {
+        match self {
+            Degraded::AccelerometerSaturated => 1,
+            Degraded::TurnWithoutSpeed => 2,
+        }
+    }
 }
 
 /// Monitor settings.
@@ -144,6 +225,9 @@ impl MonitorConfig {
     ///   dwell 0.5 s, lead 0.5 s (the issue: a deployable roll-over structure
     ///   needs under 0.3 s, a side overturn takes about 0.75 s);
     /// - attitude gain 1 rad/s (a 1 s correction), 10 rad/s for the first 1 s;
+    ///   integral gain 0.25 rad/s^2 and 25 rad/s^2 for the first 1 s (kp^2 / 4
+    ///   of each, critically damped; on the tilt trace this halves the
+    ///   start-up roll error against no integral term);
     /// - specific force low-pass 0.1 s (keeps the 0.75 s of an overturn,
     ///   removes engine vibration), index trend 0.2 s;
     /// - gap limit 5 periods, recovery 10 samples, accelerometer rejected
@@ -164,6 +248,8 @@ impl MonitorConfig {
                 kp_rad_s: 1.0,
                 startup_kp_rad_s: 10.0,
                 startup_s: 1.0,
+                ki_rad_s2: 0.25,
+                startup_ki_rad_s2: 25.0,
             },
             specific_force_time_constant_s: 0.1,
             trend_time_constant_s: 0.2,
@@ -224,6 +310,14 @@ impl IndexReading {
         }
     }
 
+    /// True when every number in it is finite.
+    pub fn is_finite(&self) -> bool {
+        self.si_roll_pct.is_finite()
+            && self.si_pitch_pct.is_finite()
+            && self.roll_margin_rad.is_finite()
+            && self.pitch_margin_rad.is_finite()
+    }
+
     /// The smaller index, percent.
     pub fn si_min_pct(&self) -> f64 {
         self.si_roll_pct.min(self.si_pitch_pct)
@@ -238,15 +332,14 @@ pub enum Reason {
     /// The estimated vertical no longer presses the vehicle onto its wheels:
     /// it is on its side or beyond.
     Overturned,
-    /// Neither the attitude nor the specific force gives a vertical that
-    /// presses the vehicle onto the ground (free fall, or an accelerometer
-    /// that reads nothing): no index.
-    NoVertical,
-    /// This sample is faulty (or, for a gap, follows one).
+    /// This sample is faulty (or, for a gap, follows one): the level is held.
     Fault(Fault),
-    /// Good samples again after this fault; the levels resume after the
-    /// configured number of them.
+    /// Good samples again after this fault; the level may rise, and may fall
+    /// again after the configured number of them.
     Recovering(Fault),
+    /// The sample repeats the last timestamp: skipped, the last output
+    /// repeated.
+    Duplicate,
 }
 
 impl Reason {
@@ -261,22 +354,29 @@ impl Reason {
                 Cause::Held => "held",
             },
             Reason::Overturned => "overturned",
-            Reason::NoVertical => "no_vertical",
             Reason::Fault(f) => f.name(),
             Reason::Recovering(_) => "recovering",
+            Reason::Duplicate => "duplicate",
         }
     }
 }
 
-/// The monitor's answer for one sample.
+/// The monitor's answer for one sample. Every number in it is finite.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Output {
-    /// The sample's timestamp, s.
+    /// The sample's timestamp, s (when it is not finite, the last one shown).
     pub t_s: f64,
-    /// Warning level.
+    /// Warning level: always there, a fault never takes its place.
     pub level: Level,
     /// Why.
     pub reason: Reason,
+    /// The sample's fault, or the fault the monitor is recovering from; the
+    /// level is then held (it may rise, never fall).
+    pub fault: Option<Fault>,
+    /// Data used but degraded (the gyroscope alone carrying the attitude).
+    pub degraded: Option<Degraded>,
+    /// Duplicate timestamps skipped so far.
+    pub duplicates: u64,
     /// Roll and pitch of the body, when known.
     pub tilt: Option<Tilt>,
     /// Indices under gravity alone along the estimated vertical.
@@ -311,6 +411,8 @@ pub struct Monitor {
     trend: Trend,
     warning: Warning,
     recovering: Option<(Fault, u32)>,
+    duplicates: u64,
+    last: Option<Output>,
 }
 
 fn check(
@@ -347,34 +449,34 @@ impl Monitor {
         check(
             "sample_rate_hz",
             c.sample_rate_hz,
-            c.sample_rate_hz > 0.0,
-            positive,
+            (MIN_SAMPLE_RATE_HZ..=MAX_SAMPLE_RATE_HZ).contains(&c.sample_rate_hz),
+            "must be from 1 to 100000 Hz",
         )?;
         let r = &c.range;
         check(
             "range.accel_full_scale_m_s2",
             r.accel_full_scale_m_s2,
-            r.accel_full_scale_m_s2 > STANDARD_GRAVITY_M_S2,
-            "must exceed 1 g",
+            r.accel_full_scale_m_s2 > STANDARD_GRAVITY_M_S2 && r.accel_full_scale_m_s2 <= 1e4,
+            "must exceed 1 g, up to 1e4 m/s^2",
         )?;
         check(
             "range.gyro_full_scale_rad_s",
             r.gyro_full_scale_rad_s,
-            r.gyro_full_scale_rad_s > 0.0,
-            positive,
+            r.gyro_full_scale_rad_s > 0.0 && r.gyro_full_scale_rad_s <= 1e3,
+            "must be greater than zero, up to 1000 rad/s",
         )?;
         let w = &c.warning;
         check(
             "warning.caution_si_pct",
             w.caution_si_pct,
-            w.caution_si_pct <= 100.0,
-            "must be at most 100",
+            w.caution_si_pct <= 100.0 && w.caution_si_pct > -100.0,
+            "must be above -100, at most 100",
         )?;
         check(
             "warning.danger_si_pct",
             w.danger_si_pct,
-            w.danger_si_pct < w.caution_si_pct,
-            "must be below warning.caution_si_pct",
+            w.danger_si_pct < w.caution_si_pct && w.danger_si_pct > -100.0,
+            "must be below warning.caution_si_pct and above -100",
         )?;
         check(
             "warning.hysteresis_pct",
@@ -402,6 +504,18 @@ impl Monitor {
             a.startup_s,
             a.startup_s >= 0.0,
             non_negative,
+        )?;
+        check(
+            "attitude.ki_rad_s2",
+            a.ki_rad_s2,
+            a.ki_rad_s2 >= 0.0,
+            non_negative,
+        )?;
+        check(
+            "attitude.startup_ki_rad_s2",
+            a.startup_ki_rad_s2,
+            a.startup_ki_rad_s2 >= a.ki_rad_s2,
+            "must be at least attitude.ki_rad_s2",
         )?;
         check(
             "specific_force_time_constant_s",
@@ -440,14 +554,25 @@ impl Monitor {
             mount: c.mounting.sensor_to_body(),
             support,
             articulation_rad: 0.0,
-            timeline: Timeline::new(c.gap_periods / c.sample_rate_hz, c.recovery_samples),
+            timeline: Timeline::new(
+                1.0 / c.sample_rate_hz,
+                c.gap_periods / c.sample_rate_hz,
+                c.recovery_samples,
+            ),
             attitude: Attitude::new(c.attitude),
             bias: BiasEstimator::new(),
             specific_force: LowPass::new(c.specific_force_time_constant_s),
             trend: Trend::new(c.trend_time_constant_s),
             warning: Warning::new(c.warning),
             recovering: None,
+            duplicates: 0,
+            last: None,
         })
+    }
+
+    /// Duplicate timestamps skipped so far.
+    pub fn duplicates(&self) -> u64 {
+        self.duplicates
     }
 
     /// The settings.
@@ -467,6 +592,8 @@ impl Monitor {
         self.restart_filters();
         self.warning.reset();
         self.recovering = None;
+        self.duplicates = 0;
+        self.last = None;
     }
 
     fn restart_filters(&mut self) {
@@ -476,13 +603,28 @@ impl Monitor {
         self.trend.reset();
     }
 
-    fn fault(&mut self, t_s: f64, fault: Fault) -> Output {
-        self.warning.reset();
-        self.recovering = Some((fault, self.config.recovery_samples));
+    fn period_s(&self) -> f64 {
+        1.0 / self.config.sample_rate_hz
+    }
+
+    /// A timestamp to show: the sample's when finite, else the last shown.
+    fn shown_time(&self, t_s: f64) -> f64 {
+        if t_s.is_finite() {
+            t_s
+        } else {
+            self.last.map_or(0.0, |o| o.t_s)
+        }
+    }
+
+    /// An output with no indices: the level in force, held.
+    fn blank(&self, t_s: f64, reason: Reason, fault: Option<Fault>) -> Output {
         Output {
-            t_s,
-            level: Level::SensorFault,
-            reason: Reason::Fault(fault),
+            t_s: self.shown_time(t_s),
+            level: self.warning.level(),
+            reason,
+            fault,
+            degraded: None,
+            duplicates: self.duplicates,
             tilt: None,
             static_index: None,
             dynamic_index: None,
@@ -494,46 +636,119 @@ impl Monitor {
         }
     }
 
-    /// Rebuild the support if an articulated vehicle's articulation has moved.
-    fn follow_articulation(&mut self, angle_rad: Option<f64>) -> Result<(), Fault> {
-        let (Vehicle::Articulated(_), Some(angle_rad)) = (&self.vehicle, angle_rad) else {
-            return Ok(());
-        };
-        if (angle_rad - self.articulation_rad).abs() <= ARTICULATION_REBUILD_TOL_RAD {
-            return Ok(());
-        }
-        let stance = self
-            .vehicle
-            .stance(Pose::ORIGIN, Steering::Articulation { angle_rad })
-            .map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
-        self.support =
-            Support::new(&stance).map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
-        self.articulation_rad = angle_rad;
-        Ok(())
+    /// A sample that cannot be used: the fault is reported, the level held,
+    /// and the recovery count starts again.
+    fn held(&mut self, t_s: f64, fault: Fault) -> Output {
+        self.recovering = Some((fault, self.config.recovery_samples));
+        self.blank(t_s, Reason::Fault(fault), Some(fault))
     }
 
-    /// Take one sample and say what it means. Allocates nothing, never panics.
-    pub fn update(&mut self, sample: &Sample) -> Output {
-        let t_s = sample.t_s;
-        if let Err(f) = fault::check_values(sample, &self.config.range) {
-            return self.fault(t_s, f);
+    /// A repeated timestamp: counted, and the last output repeated.
+    fn duplicate(&mut self, t_s: f64) -> Output {
+        self.duplicates = self.duplicates.saturating_add(1);
+        match self.last {
+            Some(mut o) => {
+                o.t_s = self.shown_time(t_s);
+                o.reason = Reason::Duplicate;
+                o.duplicates = self.duplicates;
+                o
+            }
+            None => self.blank(t_s, Reason::Duplicate, None),
         }
+    }
+
+    /// Rebuild the support if an articulated vehicle's articulation has
+    /// moved; check a conventional one's steering angle against its limit.
+    fn follow_steering(&mut self, sample: &Sample) -> Result<(), Fault> {
+        match (&self.vehicle, sample.articulation_rad, sample.steer_rad) {
+            (Vehicle::Articulated(_), Some(angle_rad), _) => {
+                if (angle_rad - self.articulation_rad).abs() <= ARTICULATION_REBUILD_TOL_RAD {
+                    return Ok(());
+                }
+                let stance = self
+                    .vehicle
+                    .stance(Pose::ORIGIN, Steering::Articulation { angle_rad })
+                    .map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
+                self.support = Support::new(&stance)
+                    .map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
+                self.articulation_rad = angle_rad;
+                Ok(())
+            }
+            (Vehicle::Conventional(c), _, Some(steer_rad))
+                if !(steer_rad.abs() <= c.spec().max_steer_rad) =>
+            {
+                Err(Fault::OutOfRange(Channel::Steering))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Radius of the rear axle centre's path for the articulation or steering
+    /// angle read, m, positive turning left; `None` when nearly straight or
+    /// not known.
+    fn turn_radius_m(&self, sample: &Sample) -> Option<f64> {
+        match &self.vehicle {
+            Vehicle::Articulated(a) => {
+                let theta = sample.articulation_rad?;
+                if !(theta.abs() >= MIN_RADIUS_ANGLE_RAD) {
+                    return None;
+                }
+                // As `Articulated::min_turn_radius_m`: the joint and both axle
+                // centres on the circle whose diameter is centre-to-joint.
+                let (lb, lf) = (
+                    a.spec().rear.joint_to_axle_m,
+                    a.spec().front.joint_to_axle_m,
+                );
+                let bf = sqrt(lb * lb + lf * lf + 2.0 * lb * lf * cos(theta));
+                let oj = bf / sin(theta).abs();
+                Some(sqrt((oj * oj - lb * lb).max(0.0)).copysign(theta))
+            }
+            Vehicle::Conventional(c) => {
+                let delta = sample.steer_rad?;
+                if !(delta.abs() >= MIN_RADIUS_ANGLE_RAD) {
+                    return None;
+                }
+                // The mean front wheel angle of a bicycle model: the turning
+                // centre on the rear axle line.
+                Some(c.spec().wheelbase_m / tan(delta))
+            }
+        }
+    }
+
+    /// Take one sample and say what it means. Allocates nothing, never
+    /// panics; every number in the output is finite.
+    pub fn update(&mut self, sample: &Sample) -> Output {
+        let out = self.step(sample);
+        self.last = Some(out);
+        out
+    }
+
+    fn step(&mut self, sample: &Sample) -> Output {
+        let t_s = sample.t_s;
+        let accel_saturated = match fault::check_values(sample, &self.config.range) {
+            Ok(()) => false,
+            Err(Fault::Saturated(Channel::Accelerometer)) => true,
+            Err(f) => return self.held(t_s, f),
+        };
         let mut gap = None;
         let dt_s = match self.timeline.advance(t_s) {
             Ok(Step::Next { dt_s }) => dt_s,
+            Ok(Step::Duplicate) => return self.duplicate(t_s),
             Ok(Step::Start) => {
                 self.restart_filters();
-                1.0 / self.config.sample_rate_hz
+                self.warning.rebase(t_s);
+                self.period_s()
             }
             Err(f @ Fault::Gap { .. }) => {
                 self.restart_filters();
+                self.warning.rebase(t_s);
                 gap = Some(f);
-                1.0 / self.config.sample_rate_hz
+                self.period_s()
             }
-            Err(f) => return self.fault(t_s, f),
+            Err(f) => return self.held(t_s, f),
         };
-        if let Err(f) = self.follow_articulation(sample.articulation_rad) {
-            return self.fault(t_s, f);
+        if let Err(f) = self.follow_steering(sample) {
+            return self.held(t_s, f);
         }
 
         // Body axes.
@@ -542,36 +757,68 @@ impl Monitor {
         self.bias.update(raw_rate, f_m_s2, sample.speed_m_s, dt_s);
         let rate = raw_rate - self.bias.bias_rad_s();
 
+        // Speed given, or from the yaw rate and the turning radius.
+        let speed = sample.speed_m_s.or_else(|| {
+            let v = rate.z * self.turn_radius_m(sample)?;
+            (v.abs() <= MAX_SPEED_M_S).then_some(v)
+        });
         // The vehicle's own acceleration in a turn: omega x (v, 0, 0).
-        let up_measured = match sample.speed_m_s {
+        let up_measured = match speed {
             Some(v) => f_m_s2 - rate.cross(DVec3::new(v, 0.0, 0.0)),
             None => f_m_s2,
         };
-        let trusted =
-            (up_measured.length() - STANDARD_GRAVITY_M_S2).abs() < self.config.accel_reject_m_s2;
+        // A turn with no speed: the accelerometer is not the vertical.
+        let yaw_turn = speed.is_none() && rate.z.abs() > TURN_MIN_YAW_RATE_RAD_S;
+        let lateral_m_s2 = self
+            .attitude
+            .up()
+            .map_or(0.0, |u| (f_m_s2.y - u.y * STANDARD_GRAVITY_M_S2).abs());
+        let degraded = if accel_saturated {
+            Some(Degraded::AccelerometerSaturated)
+        } else if yaw_turn && lateral_m_s2 > TURN_MIN_LATERAL_M_S2 {
+            Some(Degraded::TurnWithoutSpeed)
+        } else {
+            None
+        };
+        let trusted = !accel_saturated
+            && !yaw_turn
+            && (up_measured.length() - STANDARD_GRAVITY_M_S2).abs() < self.config.accel_reject_m_s2;
         if self.attitude.is_started() {
-            self.attitude
+            let error = self
+                .attitude
                 .update(rate, trusted.then_some(up_measured), dt_s);
-        } else if up_measured.length() > 0.0 {
+            if let Some(e) = error {
+                // Mahony's integral term: the bias follows -ki * error.
+                self.bias.nudge(-e * (self.attitude.ki() * dt_s));
+            }
+        } else if !accel_saturated && up_measured.length() > MIN_START_SPECIFIC_FORCE_M_S2 {
             self.attitude.start_from_up(up_measured);
         }
-        let f_lp = self.specific_force.update(f_m_s2, dt_s);
+        let f_lp = (!accel_saturated).then(|| self.specific_force.update(f_m_s2, dt_s));
 
         let up = self.attitude.up();
-        let static_eval = up.map(|u| self.support.evaluate(-u * STANDARD_GRAVITY_M_S2));
-        let static_index = match static_eval {
-            Some(Ok(s)) => Some(IndexReading::from_stability(&s)),
-            _ => None,
-        };
-        let overturned = matches!(
-            static_eval,
-            Some(Err(StabilityError::GravityNotIntoGround { .. }))
-        );
-        let dynamic_index = self
-            .support
-            .evaluate(-f_lp)
-            .ok()
-            .map(|s| IndexReading::from_stability(&s));
+        let mut overturned = false;
+        let mut static_index = None;
+        if let Some(u) = up {
+            match self.support.evaluate(-u * STANDARD_GRAVITY_M_S2) {
+                Ok(s) => {
+                    let r = IndexReading::from_stability(&s);
+                    if r.is_finite() {
+                        static_index = Some(r);
+                    } else {
+                        // Only gravity nearly along the ground gives no
+                        // finite index: on its side.
+                        overturned = u.z < ON_ITS_SIDE_UP_Z;
+                    }
+                }
+                Err(StabilityError::GravityNotIntoGround { .. }) => overturned = true,
+                Err(_) => {}
+            }
+        }
+        let dynamic_index = f_lp
+            .and_then(|f| self.support.evaluate(-f).ok())
+            .map(|s| IndexReading::from_stability(&s))
+            .filter(IndexReading::is_finite);
         let si = match (static_index, dynamic_index) {
             (Some(s), Some(d)) => Some(s.si_min_pct().min(d.si_min_pct())),
             (Some(s), None) => Some(s.si_min_pct()),
@@ -585,7 +832,7 @@ impl Monitor {
                 let ttd = if x <= danger {
                     Some(0.0)
                 } else if v < -MIN_APPROACH_RATE_PCT_S {
-                    Some((x - danger) / -v)
+                    Some(((x - danger) / -v).min(MAX_TIME_TO_DANGER_S))
                 } else {
                     None
                 };
@@ -594,28 +841,41 @@ impl Monitor {
             None => (None, None),
         };
 
-        let (level, reason) = if let Some(f) = gap {
-            self.warning.reset();
+        // A gap's own sample, or the good samples after a fault: the level
+        // may rise, not fall; and with a saturated accelerometer.
+        let recovering = if let Some(f) = gap {
             self.recovering = Some((f, self.config.recovery_samples));
-            (Level::SensorFault, Reason::Fault(f))
+            Some((f, Reason::Fault(f)))
         } else if let Some((f, left)) = self.recovering {
-            self.recovering = if left > 1 { Some((f, left - 1)) } else { None };
-            (Level::SensorFault, Reason::Recovering(f))
-        } else if overturned {
-            self.warning.update(t_s, f64::NEG_INFINITY, Some(0.0));
-            (Level::Danger, Reason::Overturned)
-        } else if let Some(si) = si {
-            let (level, cause) = self.warning.update(t_s, si, ttd);
-            (level, Reason::Index(cause))
+            self.recovering = (left > 1).then_some((f, left - 1));
+            Some((f, Reason::Recovering(f)))
         } else {
-            self.warning.reset();
-            (Level::SensorFault, Reason::NoVertical)
+            None
+        };
+        let raise_only = recovering.is_some() || accel_saturated;
+        let (z, ttd_in, on_side) = match (overturned, si) {
+            (true, _) => (f64::NEG_INFINITY, Some(0.0), true),
+            (false, Some(z)) => (z, ttd, false),
+            (false, None) => return self.held(t_s, Fault::NoVertical),
+        };
+        let (level, cause) = if raise_only {
+            self.warning.raise(t_s, z, ttd_in)
+        } else {
+            self.warning.update(t_s, z, ttd_in)
+        };
+        let reason = match (recovering, on_side, cause) {
+            (Some((_, r)), _, Cause::Held) => r,
+            (_, true, _) => Reason::Overturned,
+            (_, false, c) => Reason::Index(c),
         };
 
         Output {
             t_s,
             level,
             reason,
+            fault: recovering.map(|(f, _)| f),
+            degraded,
+            duplicates: self.duplicates,
             tilt: up.map(attitude::Tilt::from_up),
             static_index,
             dynamic_index,

@@ -40,6 +40,11 @@ pub const STILL_BLOCK_S: f64 = 1.0;
 /// Time constant of the bias estimate once averaged, s: long against the
 /// gyroscope's noise, short against a session.
 pub const BIAS_TIME_CONSTANT_S: f64 = 10.0;
+/// Largest gyroscope bias learnt, per axis, rad/s (2 deg/s): several times
+/// the turn-on bias of a MEMS gyroscope; it bounds the integral term's
+/// wind-up, and stays below the monitor's turn threshold (3 deg/s), so that a
+/// learnt bias alone never looks like a turn.
+pub const MAX_BIAS_RAD_S: f64 = STILL_MAX_RATE_RAD_S;
 /// Low-pass of the specific force for the direction test, s.
 const DIRECTION_TIME_CONSTANT_S: f64 = 0.3;
 
@@ -89,6 +94,16 @@ impl BiasEstimator {
         self.bias_rad_s
     }
 
+    /// Move the bias estimate by `delta_rad_s` (the attitude filter's
+    /// integral term), each component held within +-[`MAX_BIAS_RAD_S`].
+    pub(crate) fn nudge(&mut self, delta_rad_s: DVec3) {
+        let next = self.bias_rad_s + delta_rad_s;
+        if next.is_finite() {
+            self.bias_rad_s =
+                next.clamp(DVec3::splat(-MAX_BIAS_RAD_S), DVec3::splat(MAX_BIAS_RAD_S));
+        }
+    }
+
     /// True when the vehicle has been still long enough to learn from.
     pub(crate) fn is_still(&self) -> bool {
         self.still_for_s >= 2.0 * STILL_BLOCK_S
@@ -134,7 +149,7 @@ impl BiasEstimator {
         let average = 1.0 / self.learnt_blocks as f64;
         let forget = 1.0 - libm::exp(-STILL_BLOCK_S / BIAS_TIME_CONSTANT_S);
         let k = average.max(forget);
-        self.bias_rad_s += (block_mean - self.bias_rad_s) * k;
+        self.nudge((block_mean - self.bias_rad_s) * k);
     }
 }
 

@@ -529,6 +529,7 @@ impl Iterator for Trace {
                 gyro_rad_s: gyro,
                 speed_m_s: speed,
                 articulation_rad: self.articulation_rad,
+                steer_rad: None,
             },
             truth,
         })

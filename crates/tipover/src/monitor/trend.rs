@@ -24,9 +24,16 @@ impl Trend {
         self.state = None;
     }
 
-    /// Feed `z` after `dt_s`; returns (level, rate per second). The first
-    /// value after a reset has rate zero.
+    /// Feed `z` after `dt_s` (both finite, `dt_s` > 0); returns (level, rate
+    /// per second). The first value after a reset has rate zero. `z` is
+    /// clamped to +-[`TREND_LIMIT`] and a state that is not finite starts
+    /// again from `z`, so the state is always finite.
     pub(crate) fn update(&mut self, z: f64, dt_s: f64) -> (f64, f64) {
+        let z = if z.is_finite() {
+            z.clamp(-TREND_LIMIT, TREND_LIMIT)
+        } else {
+            0.0
+        };
         let (x, v) = match self.state {
             None => (z, 0.0),
             Some((x, v)) => {
@@ -40,14 +47,34 @@ impl Trend {
                 (predicted + alpha * r, v + beta * r / dt_s)
             }
         };
+        let (x, v) = if x.is_finite() && v.is_finite() {
+            (x, v)
+        } else {
+            (z, 0.0)
+        };
         self.state = Some((x, v));
         (x, v)
     }
 }
 
+/// The tracked value is held within +-this (an index in percent: below -1000
+/// the vehicle has long gone over, and the bound keeps the rate finite for any
+/// step down to the duplicate tolerance).
+pub(crate) const TREND_LIMIT: f64 = 1000.0;
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn extreme_inputs_and_steps_keep_the_state_finite() {
+        let mut t = Trend::new(0.2);
+        t.update(100.0, 0.01);
+        for (z, dt) in [(-1e308, 1e-300), (1e308, 5e-324), (f64::NAN, 0.01)] {
+            let (x, v) = t.update(z, dt);
+            assert!(x.is_finite() && v.is_finite(), "{x} {v}");
+        }
+    }
 
     #[test]
     fn follows_a_ramp_without_lag() {

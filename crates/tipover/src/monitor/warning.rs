@@ -8,7 +8,9 @@
 //! level flicker: at worst one noisy crossing raises one warning, held for the
 //! dwell.
 
-/// Warning level, in increasing order of concern (SensorFault aside).
+/// Warning level, in increasing order of concern. A sensor fault is not a
+/// level: it is reported beside it (`Output::fault`), and while it lasts the
+/// level holds, or rises, but never falls.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[repr(u8)]
 pub enum Level {
@@ -19,9 +21,11 @@ pub enum Level {
     /// The index is below the Danger threshold, or predicted to reach it
     /// within the lead time.
     Danger = 2,
-    /// The sensor data cannot be trusted; see the reason.
-    SensorFault = 3,
 }
+
+/// The level shown before any valid data has been seen: nothing is known
+/// yet, and that is not Safe.
+pub const UNKNOWN_LEVEL: Level = Level::Caution;
 
 impl Level {
     /// Lower-case name, for files and tables.
@@ -30,7 +34,16 @@ impl Level {
             Level::Safe => "safe",
             Level::Caution => "caution",
             Level::Danger => "danger",
-            Level::SensorFault => "sensor_fault",
+        }
+    }
+
+    /// The level of a small integer (0 Safe, 1 Caution, 2 Danger), if valid.
+    pub fn from_code(code: i64) -> Option<Self> {
+        match code {
+            0 => Some(Level::Safe),
+            1 => Some(Level::Caution),
+            2 => Some(Level::Danger),
+            _ => None,
         }
     }
 }
@@ -86,9 +99,58 @@ impl Warning {
         }
     }
 
-    /// Forget the level (after a fault).
+    /// Forget the level (the monitor's reset).
     pub(crate) fn reset(&mut self) {
         self.current = None;
+    }
+
+    /// The level in force, [`UNKNOWN_LEVEL`] before any valid data.
+    pub(crate) fn level(&self) -> Level {
+        self.current.map_or(UNKNOWN_LEVEL, |(l, _)| l)
+    }
+
+    /// The clock has started again (a restarted sensor, or a gap): the dwell
+    /// of the level in force counts from `t_s`, on the new clock.
+    pub(crate) fn rebase(&mut self, t_s: f64) {
+        if let Some((l, _)) = self.current {
+            self.current = Some((l, t_s));
+        }
+    }
+
+    fn raw(&self, si_pct: f64, time_to_danger_s: Option<f64>) -> (Level, Cause) {
+        let c = &self.config;
+        let predicted = time_to_danger_s.is_some_and(|t| t < c.lead_s);
+        if si_pct < c.danger_si_pct {
+            (Level::Danger, Cause::BelowDanger)
+        } else if predicted {
+            (Level::Danger, Cause::PredictedDanger)
+        } else if si_pct < c.caution_si_pct {
+            (Level::Caution, Cause::BelowCaution)
+        } else {
+            (Level::Safe, Cause::AboveThresholds)
+        }
+    }
+
+    /// For data that may raise the level but not lower it (recovering after a
+    /// fault, or the gyroscope alone): the level in force, or the level of
+    /// the index if that is higher (which then is in force).
+    pub(crate) fn raise(
+        &mut self,
+        t_s: f64,
+        si_pct: f64,
+        time_to_danger_s: Option<f64>,
+    ) -> (Level, Cause) {
+        let (raw, cause) = self.raw(si_pct, time_to_danger_s);
+        let level = self.level();
+        if raw > level {
+            self.current = Some((raw, t_s));
+            (raw, cause)
+        } else {
+            if self.current.is_none() {
+                self.current = Some((level, t_s));
+            }
+            (level, Cause::Held)
+        }
     }
 
     /// The level at `t_s` for index `si_pct` and predicted time to Danger
@@ -100,16 +162,7 @@ impl Warning {
         time_to_danger_s: Option<f64>,
     ) -> (Level, Cause) {
         let c = &self.config;
-        let predicted = time_to_danger_s.is_some_and(|t| t < c.lead_s);
-        let (raw, raw_cause) = if si_pct < c.danger_si_pct {
-            (Level::Danger, Cause::BelowDanger)
-        } else if predicted {
-            (Level::Danger, Cause::PredictedDanger)
-        } else if si_pct < c.caution_si_pct {
-            (Level::Caution, Cause::BelowCaution)
-        } else {
-            (Level::Safe, Cause::AboveThresholds)
-        };
+        let (raw, raw_cause) = self.raw(si_pct, time_to_danger_s);
         let Some((level, since_s)) = self.current else {
             self.current = Some((raw, t_s));
             return (raw, raw_cause);
@@ -176,6 +229,32 @@ mod tests {
         assert_eq!(
             w.update(1.1, 24.0, None),
             (Level::Danger, Cause::BelowDanger)
+        );
+    }
+
+    #[test]
+    fn raise_only_data_raises_but_never_lowers() {
+        let mut w = Warning::new(CONFIG);
+        assert_eq!(w.level(), UNKNOWN_LEVEL);
+        w.update(0.0, 20.0, None);
+        assert_eq!(w.raise(5.0, 90.0, None), (Level::Danger, Cause::Held));
+        let mut w = Warning::new(CONFIG);
+        w.update(0.0, 90.0, None);
+        assert_eq!(
+            w.raise(0.1, 20.0, None),
+            (Level::Danger, Cause::BelowDanger)
+        );
+    }
+
+    #[test]
+    fn a_clock_restarted_at_zero_keeps_the_dwell_on_the_new_clock() {
+        let mut w = Warning::new(CONFIG);
+        w.update(100.0, 20.0, None);
+        w.rebase(0.0);
+        assert_eq!(w.update(0.1, 90.0, None), (Level::Danger, Cause::Held));
+        assert_eq!(
+            w.update(0.6, 90.0, None),
+            (Level::Safe, Cause::AboveThresholds)
         );
     }
 
