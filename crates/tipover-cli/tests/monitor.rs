@@ -152,7 +152,14 @@ fn the_monitor_streams_one_line_per_sample_before_reading_the_next() {
 #[test]
 fn bad_input_is_an_error_naming_the_line_and_faults_are_levels() {
     let out = Command::new(BIN)
-        .args(["monitor", "--vehicle", ARTICULATED, "--input", "-"])
+        .args([
+            "monitor",
+            "--vehicle",
+            ARTICULATED,
+            "--input",
+            "-",
+            "--strict",
+        ])
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -175,8 +182,92 @@ fn bad_input_is_an_error_naming_the_line_and_faults_are_levels() {
     );
     let r = rows(&out);
     assert_eq!(r[0]["level"], "safe");
-    assert_eq!(r[1]["level"], "sensor_fault");
+    assert_eq!(r[0]["fault"], "");
+    // The fault beside the level, which holds.
+    assert_eq!(r[1]["level"], "safe");
+    assert_eq!(r[1]["fault"], "not_finite_accelerometer");
     assert_eq!(r[1]["reason"], "not_finite_accelerometer");
+}
+
+/// `tipover monitor` on `input`: (exit code, stdout, stderr).
+fn monitor_full(input: Vec<u8>, args: &[&str]) -> (Option<i32>, String, String) {
+    let mut child = Command::new(BIN)
+        .args(["monitor", "--vehicle", ARTICULATED, "--input", "-"])
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn a_corrupt_line_is_reported_counted_and_skipped() {
+    let input = b"t_s,ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n0.01,0,zero,9.8,0,0,0\n0.02,0,0,9.8\n\xff\n0.03,0,0,9.8,0,0,0\n".to_vec();
+    let (code, out, err) = monitor_full(input, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    let r = rows(&out);
+    assert_eq!(r.len(), 2, "{out}");
+    assert_eq!(r[1]["t_s"], "0.03");
+    assert!(
+        err.contains("line 3 skipped") && err.contains("`ay`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("line 4 skipped") && err.contains("line 5 skipped"),
+        "{err}"
+    );
+    assert!(err.contains("3 corrupt line(s) skipped"), "{err}");
+}
+
+#[test]
+fn a_line_far_over_the_limit_is_skipped_in_bounded_memory() {
+    // 64 MiB without a newline, then good lines: read in bounded pieces,
+    // counted as one corrupt line (the 400 MB line aborted the run).
+    let mut input = b"t_s,ax,ay,az,gx,gy,gz\n0,0,0,9.8,0,0,0\n".to_vec();
+    input.resize(input.len() + 64 * 1024 * 1024, b'7');
+    input.extend(b"\n0.01,0,0,9.8,0,0,0\n");
+    let (code, out, err) = monitor_full(input, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert_eq!(rows(&out).len(), 2, "{out}");
+    assert!(
+        err.contains("line 3 skipped") && err.contains("65536"),
+        "{err}"
+    );
+    // The limit is stated in --help.
+    let help = Command::new(BIN)
+        .args(["monitor", "--help"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&help.stdout).contains("64 KiB"));
+}
+
+#[test]
+fn the_subnormal_sample_gives_no_nan_and_duplicates_are_counted() {
+    let input =
+        b"t_s,ax,ay,az,gx,gy,gz\n0,0,9.80665,1e-320,0,0,0\n0.01,0,0,9.8,0,0,0\n0.01,0,0,9.8,0,0,0\n0.02,0,0,9.8,0,0,0\n"
+            .to_vec();
+    let (code, out, err) = monitor_full(input, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        !out.to_lowercase().contains("nan") && !out.contains("inf"),
+        "{out}"
+    );
+    let r = rows(&out);
+    assert_eq!(r[2]["reason"], "duplicate");
+    assert_eq!(r[2]["fault"], "");
+    assert!(err.contains("1 duplicate timestamp(s)"), "{err}");
 }
 
 #[test]

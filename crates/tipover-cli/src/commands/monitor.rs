@@ -7,10 +7,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
-use tipover::monitor::{
-    IndexReading, Monitor, MonitorConfig, Output, Sample, SensorMounting, SensorRange,
-};
-use tipover::{DVec3, STANDARD_GRAVITY_M_S2};
+use tipover::monitor::{IndexReading, Monitor, MonitorConfig, Output, SensorMounting, SensorRange};
+use tipover::STANDARD_GRAVITY_M_S2;
+use tipover_cli::stream::{Event, SampleReader};
 
 use crate::vehicle_io;
 
@@ -18,14 +17,23 @@ use crate::vehicle_io;
 ///
 /// Input: CSV with a header row naming at least `t_s,ax,ay,az,gx,gy,gz`
 /// (seconds; specific force in m/s^2, 1 g up at rest; body rates in rad/s;
-/// sensor axes), and optionally `speed_m_s` and `articulation_deg`. Other
-/// columns are ignored (so `tipover imu-sim` output, with its `true_*`
-/// columns, can be fed as it is). An empty optional field means unknown.
+/// sensor axes), and optionally `speed_m_s`, `articulation_deg` (articulated
+/// tractors) and `steer_deg` (conventional ones; with either angle and no
+/// speed, the speed in a turn comes from the yaw rate). Other columns are
+/// ignored (so `tipover imu-sim` output, with its `true_*` columns, can be fed
+/// as it is). An empty optional field means unknown.
+///
+/// A line longer than 64 KiB (65536 bytes), not UTF-8, or with a number that
+/// does not parse is corrupt: it is reported on stderr, counted and skipped
+/// (with `--strict`, it ends the run with exit code 2).
 ///
 /// Output: one line per sample, written and flushed before the next is read:
 /// time, roll and pitch (deg), static and dynamic SI (percent), tilt margins
 /// (deg), governing SI and its rate, predicted time to Danger (s), level
-/// (safe, caution, danger, sensor_fault) and reason.
+/// (safe, caution, danger: never replaced by a fault, which holds it), reason,
+/// fault (empty when none) and degraded (empty, `accelerometer_saturated` or
+/// `turn_without_speed`). At the end a summary of skipped lines and duplicate
+/// timestamps goes to stderr.
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// Vehicle file (TOML; see vehicles/README.md).
@@ -70,7 +78,15 @@ pub struct Args {
     /// Danger early when the predicted time to Danger is below this, s [default: 0.5].
     #[arg(long)]
     lead_s: Option<f64>,
+    /// Stop at the first corrupt input line (exit code 2) instead of
+    /// reporting and skipping it.
+    #[arg(long)]
+    strict: bool,
 }
+
+/// Corrupt lines reported one by one on stderr; beyond this many only the
+/// count is, at the end.
+const CORRUPT_REPORTED: u64 = 20;
 
 /// Streaming output formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -79,67 +95,6 @@ pub enum StreamFormat {
     Csv,
     /// One JSON object per line.
     Jsonl,
-}
-
-/// Where each input column is.
-#[derive(Debug)]
-struct Columns {
-    t: usize,
-    accel: [usize; 3],
-    gyro: [usize; 3],
-    speed: Option<usize>,
-    articulation: Option<usize>,
-}
-
-fn columns(header: &str) -> Result<Columns> {
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let find = |n: &str| names.iter().position(|c| *c == n);
-    let need = |n: &str| {
-        find(n).with_context(|| {
-            format!("the header has no `{n}` column; it needs t_s,ax,ay,az,gx,gy,gz (and may have speed_m_s, articulation_deg)")
-        })
-    };
-    Ok(Columns {
-        t: need("t_s")?,
-        accel: [need("ax")?, need("ay")?, need("az")?],
-        gyro: [need("gx")?, need("gy")?, need("gz")?],
-        speed: find("speed_m_s"),
-        articulation: find("articulation_deg"),
-    })
-}
-
-/// Parse one data line. A number that does not parse is an error naming the
-/// line and column; `nan` and `inf` parse, and the monitor reports them.
-fn sample(c: &Columns, line: &str, number: usize) -> Result<Sample> {
-    let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-    let get = |i: usize, name: &str| -> Result<f64> {
-        let text = fields
-            .get(i)
-            .with_context(|| format!("line {number}: missing field `{name}`"))?;
-        text.parse::<f64>()
-            .with_context(|| format!("line {number}: `{name}` = {text:?} is not a number"))
-    };
-    let optional = |i: Option<usize>, name: &str| -> Result<Option<f64>> {
-        match i.and_then(|i| fields.get(i)) {
-            None => Ok(None),
-            Some(&"") => Ok(None),
-            Some(_) => get(i.unwrap_or(0), name).map(Some),
-        }
-    };
-    let v = |ix: [usize; 3], n: [&str; 3]| -> Result<DVec3> {
-        Ok(DVec3::new(
-            get(ix[0], n[0])?,
-            get(ix[1], n[1])?,
-            get(ix[2], n[2])?,
-        ))
-    };
-    Ok(Sample {
-        t_s: get(c.t, "t_s")?,
-        accel_m_s2: v(c.accel, ["ax", "ay", "az"])?,
-        gyro_rad_s: v(c.gyro, ["gx", "gy", "gz"])?,
-        speed_m_s: optional(c.speed, "speed_m_s")?,
-        articulation_rad: optional(c.articulation, "articulation_deg")?.map(f64::to_radians),
-    })
 }
 
 #[derive(Debug, Serialize)]
@@ -160,9 +115,11 @@ struct Line {
     time_to_danger_s: Option<f64>,
     level: &'static str,
     reason: &'static str,
+    fault: Option<&'static str>,
+    degraded: Option<&'static str>,
 }
 
-const HEADER: &str = "t_s,roll_deg,pitch_deg,si_static_roll,si_static_pitch,si_dynamic_roll,si_dynamic_pitch,margin_static_roll_deg,margin_static_pitch_deg,margin_dynamic_roll_deg,margin_dynamic_pitch_deg,si,si_rate_per_s,time_to_danger_s,level,reason";
+const HEADER: &str = "t_s,roll_deg,pitch_deg,si_static_roll,si_static_pitch,si_dynamic_roll,si_dynamic_pitch,margin_static_roll_deg,margin_static_pitch_deg,margin_dynamic_roll_deg,margin_dynamic_pitch_deg,si,si_rate_per_s,time_to_danger_s,level,reason,fault,degraded";
 
 fn line(o: &Output) -> Line {
     let r = |x: f64, d: i32| crate::output::round(x, d);
@@ -186,13 +143,15 @@ fn line(o: &Output) -> Line {
         time_to_danger_s: o.time_to_danger_s.map(|x| r(x, 3)),
         level: o.level.name(),
         reason: o.reason.name(),
+        fault: o.fault.map(|f| f.name()),
+        degraded: o.degraded.map(|d| d.name()),
     }
 }
 
 fn csv(l: &Line) -> String {
     let f = |x: Option<f64>| x.map(|x| x.to_string()).unwrap_or_default();
     format!(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
         l.t_s,
         f(l.roll_deg),
         f(l.pitch_deg),
@@ -208,7 +167,9 @@ fn csv(l: &Line) -> String {
         f(l.si_rate_per_s),
         f(l.time_to_danger_s),
         l.level,
-        l.reason
+        l.reason,
+        l.fault.unwrap_or_default(),
+        l.degraded.unwrap_or_default()
     )
 }
 
@@ -247,18 +208,28 @@ pub fn run(args: &Args) -> Result<()> {
         writeln!(out, "{HEADER}")?;
         out.flush()?;
     }
-    let mut cols: Option<Columns> = None;
-    for (i, text) in input.lines().enumerate() {
-        let text = text.with_context(|| format!("reading {}", args.input))?;
-        let number = i + 1;
-        if text.trim().is_empty() {
-            continue;
-        }
-        let Some(c) = &cols else {
-            cols = Some(columns(&text).with_context(|| format!("{}: line {number}", args.input))?);
-            continue;
+    let mut reader = SampleReader::new(input);
+    let mut corrupt: u64 = 0;
+    while let Some(event) = reader
+        .next_event()
+        .with_context(|| format!("reading {}", args.input))?
+    {
+        let s = match event {
+            Event::Sample { sample, .. } => sample,
+            Event::Corrupt { line, reason } => {
+                if args.strict {
+                    bail!("{}: line {line}: {reason}", args.input);
+                }
+                corrupt += 1;
+                if corrupt <= CORRUPT_REPORTED {
+                    eprintln!(
+                        "tipover monitor: {}: line {line} skipped: {reason}",
+                        args.input
+                    );
+                }
+                continue;
+            }
         };
-        let s = sample(c, &text, number).with_context(|| args.input.clone())?;
         let l = line(&monitor.update(&s));
         match args.format {
             StreamFormat::Csv => writeln!(out, "{}", csv(&l))?,
@@ -269,10 +240,17 @@ pub fn run(args: &Args) -> Result<()> {
         }
         out.flush()?;
     }
-    if cols.is_none() {
+    if !reader.has_header() {
         bail!(
             "{}: no header row: it needs t_s,ax,ay,az,gx,gy,gz",
             args.input
+        );
+    }
+    if corrupt > 0 || monitor.duplicates() > 0 {
+        eprintln!(
+            "tipover monitor: {}: {corrupt} corrupt line(s) skipped, {} duplicate timestamp(s) skipped",
+            args.input,
+            monitor.duplicates()
         );
     }
     Ok(())
