@@ -115,7 +115,9 @@ pub const MAX_SAMPLE_RATE_HZ: f64 = 100_000.0;
 pub const MIN_START_SPECIFIC_FORCE_M_S2: f64 = 0.1 * STANDARD_GRAVITY_M_S2;
 
 /// An estimated up whose body z component is below this (0.57 deg from the
-/// ground plane) and gives no finite index is on its side.
+/// ground plane) is on its side: the index there is thousands of percent
+/// below zero and meaningless. A low-passed specific force that close to the
+/// ground plane gives no dynamic index.
 pub const ON_ITS_SIDE_UP_Z: f64 = 0.01;
 
 /// The predicted time to Danger is reported up to this, s (a day).
@@ -799,16 +801,16 @@ impl Monitor {
         let up = self.attitude.up();
         let mut overturned = false;
         let mut static_index = None;
-        if let Some(u) = up {
+        if up.is_some_and(|u| u.z < ON_ITS_SIDE_UP_Z) {
+            // Gravity within 0.57 deg of the ground plane (or beyond): on its
+            // side, whatever the (huge, meaningless) index would say.
+            overturned = true;
+        } else if let Some(u) = up {
             match self.support.evaluate(-u * STANDARD_GRAVITY_M_S2) {
                 Ok(s) => {
                     let r = IndexReading::from_stability(&s);
                     if r.is_finite() {
                         static_index = Some(r);
-                    } else {
-                        // Only gravity nearly along the ground gives no
-                        // finite index: on its side.
-                        overturned = u.z < ON_ITS_SIDE_UP_Z;
                     }
                 }
                 Err(StabilityError::GravityNotIntoGround { .. }) => overturned = true,
@@ -816,6 +818,7 @@ impl Monitor {
             }
         }
         let dynamic_index = f_lp
+            .filter(|f| f.z > ON_ITS_SIDE_UP_Z * f.length())
             .and_then(|f| self.support.evaluate(-f).ok())
             .map(|s| IndexReading::from_stability(&s))
             .filter(IndexReading::is_finite);
