@@ -159,9 +159,16 @@ pub const MIN_RADIUS_ANGLE_RAD: f64 = core::f64::consts::PI / 180.0;
 /// 50 m radius turns at 0.055 rad/s and sees 0.15 m/s^2 sideways.
 pub const TURN_MIN_YAW_RATE_RAD_S: f64 = 0.05;
 /// With such a turn, a lateral specific force (less gravity's share along
-/// the estimated vertical) beyond this, m/s^2, flags the attitude as
-/// degraded: 0.3 m/s^2 taken as gravity would tilt the vertical by 1.75 deg.
+/// the estimated vertical, or as read) beyond this, m/s^2, flags the
+/// attitude as degraded: 0.3 m/s^2 taken as gravity would tilt the vertical
+/// by 1.75 deg.
 pub const TURN_MIN_LATERAL_M_S2: f64 = 0.3;
+
+/// The gyroscope alone carries the attitude through a turn without speed for
+/// at most this long, s (a bias error of 0.02 deg/s makes 0.6 deg in that
+/// time); beyond it, or when the turn began before the accelerometer ever
+/// corrected the attitude, the accelerometer is used again (flagged).
+pub const TURN_MAX_GYRO_ONLY_S: f64 = 30.0;
 
 /// What is degraded in an output whose level is still computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -170,8 +177,9 @@ pub enum Degraded {
     /// gyroscope alone, with no dynamic index; the level may rise, not fall.
     AccelerometerSaturated,
     /// A turn (yaw rate and lateral specific force) without any speed,
-    /// given or derived: the accelerometer is not used for the attitude,
-    /// which the gyroscope carries alone.
+    /// given or derived: the gyroscope carries the attitude alone (for up to
+    /// [`TURN_MAX_GYRO_ONLY_S`] after an accelerometer correction), or the
+    /// turn's acceleration is taken for gravity.
     TurnWithoutSpeed,
 }
 
@@ -415,6 +423,9 @@ pub struct Monitor {
     recovering: Option<(Fault, u32)>,
     duplicates: u64,
     last: Option<Output>,
+    /// Time since the accelerometer last corrected the attitude, s; `None`
+    /// when it has not since the filters started.
+    uncorrected_s: Option<f64>,
 }
 
 fn check(
@@ -569,6 +580,7 @@ impl Monitor {
             recovering: None,
             duplicates: 0,
             last: None,
+            uncorrected_s: None,
         })
     }
 
@@ -599,6 +611,7 @@ impl Monitor {
     }
 
     fn restart_filters(&mut self) {
+        self.uncorrected_s = None;
         self.attitude.reset();
         self.bias.restart();
         self.specific_force.reset();
@@ -769,7 +782,10 @@ impl Monitor {
             Some(v) => f_m_s2 - rate.cross(DVec3::new(v, 0.0, 0.0)),
             None => f_m_s2,
         };
-        // A turn with no speed: the accelerometer is not the vertical.
+        // A turn with no speed: the accelerometer is not the vertical. The
+        // lateral specific force is taken both less gravity's share along
+        // the estimated vertical and as read (an attitude started in the
+        // turn has taken the turn's acceleration for gravity).
         let yaw_turn = speed.is_none() && rate.z.abs() > TURN_MIN_YAW_RATE_RAD_S;
         let lateral_m_s2 = self
             .attitude
@@ -777,20 +793,31 @@ impl Monitor {
             .map_or(0.0, |u| (f_m_s2.y - u.y * STANDARD_GRAVITY_M_S2).abs());
         let degraded = if accel_saturated {
             Some(Degraded::AccelerometerSaturated)
-        } else if yaw_turn && lateral_m_s2 > TURN_MIN_LATERAL_M_S2 {
+        } else if yaw_turn && lateral_m_s2.max(f_m_s2.y.abs()) > TURN_MIN_LATERAL_M_S2 {
             Some(Degraded::TurnWithoutSpeed)
         } else {
             None
         };
+        // The gyroscope alone carries a turn only from an attitude that the
+        // accelerometer has corrected before it, and for a limited time.
+        let gyro_carries_turn =
+            yaw_turn && self.uncorrected_s.is_some_and(|t| t < TURN_MAX_GYRO_ONLY_S);
         let trusted = !accel_saturated
-            && !yaw_turn
+            && !gyro_carries_turn
             && (up_measured.length() - STANDARD_GRAVITY_M_S2).abs() < self.config.accel_reject_m_s2;
+        self.uncorrected_s = if trusted && !yaw_turn {
+            Some(0.0)
+        } else {
+            self.uncorrected_s.map(|t| t + dt_s)
+        };
         if self.attitude.is_started() {
             let error = self
                 .attitude
                 .update(rate, trusted.then_some(up_measured), dt_s);
-            if let Some(e) = error {
-                // Mahony's integral term: the bias follows -ki * error.
+            // Mahony's integral term: the bias follows -ki * error; not in a
+            // turn without speed, whose acceleration taken for gravity would
+            // wind it up.
+            if let Some(e) = error.filter(|_| !yaw_turn) {
                 self.bias.nudge(-e * (self.attitude.ki() * dt_s));
             }
         } else if !accel_saturated && up_measured.length() > MIN_START_SPECIFIC_FORCE_M_S2 {
