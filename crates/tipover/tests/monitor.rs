@@ -932,3 +932,47 @@ fn extreme_finite_readings_are_faults_or_handled_and_outputs_stay_finite() {
     s.speed_m_s = Some(1e300);
     assert_eq!(m.update(&s).fault, Some(Fault::OutOfRange(Channel::Speed)));
 }
+
+/// A vehicle with an oscillating joint is monitored on the statics core:
+/// standing on a side slope its static index is the core's (the free joint
+/// lets the front half tip sooner), below what the rigid support with the
+/// joint locked would say.
+#[test]
+fn a_jointed_vehicle_is_monitored_on_the_statics_core() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../vehicles/examples/articulated-oscillating.toml"
+    ))
+    .unwrap();
+    let vehicle = parse_vehicle(&text).unwrap().vehicle;
+    let config = MonitorConfig::new(SensorMounting::ALIGNED, RATE_HZ, RANGE);
+    let mut m = Monitor::new(&vehicle, config).unwrap();
+    let roll = deg(30.0);
+    let mut last = None;
+    for i in 0..400 {
+        last = Some(m.update(&standing(i as f64 / RATE_HZ, roll)));
+    }
+    let out = last.unwrap();
+    let si = out.static_index.expect("a static index").si_roll_pct;
+    let g = DVec3::new(0.0, -roll.sin(), -roll.cos()) * STANDARD_GRAVITY_M_S2;
+    let core = tipover::measures::evaluator::Evaluator::new(
+        &vehicle,
+        vehicle.straight(),
+        &tipover::mechanics::ContactSpec::defaults(&vehicle),
+    )
+    .unwrap()
+    .evaluate(g)
+    .unwrap();
+    let rigid = tipover::stability::evaluate(&vehicle.stance_straight(), g).unwrap();
+    assert!(
+        (si - core.si_roll).abs() < 1.0,
+        "monitor {si} vs core {}",
+        core.si_roll
+    );
+    assert!(
+        core.si_roll < rigid.si_roll,
+        "core {} vs rigid {}",
+        core.si_roll,
+        rigid.si_roll
+    );
+}

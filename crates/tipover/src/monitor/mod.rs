@@ -413,6 +413,9 @@ pub struct Monitor {
     config: MonitorConfig,
     mount: glam::DQuat,
     support: Support,
+    /// A vehicle with a joint, tyre springs or liquid is evaluated on the
+    /// statics core (its rigid support would overstate a free joint).
+    core: Option<crate::measures::evaluator::Evaluator>,
     articulation_rad: f64,
     timeline: Timeline,
     attitude: Attitude,
@@ -561,11 +564,13 @@ impl Monitor {
             positive,
         )?;
         let support = Support::new(&vehicle.stance(Pose::ORIGIN, vehicle.straight())?)?;
+        let core = core_evaluator(vehicle, vehicle.straight());
         Ok(Self {
             vehicle: *vehicle,
             config,
             mount: c.mounting.sensor_to_body(),
             support,
+            core,
             articulation_rad: 0.0,
             timeline: Timeline::new(
                 1.0 / c.sample_rate_hz,
@@ -672,6 +677,15 @@ impl Monitor {
         }
     }
 
+    /// The indices under `g` (body frame): on the statics core for a
+    /// vehicle with a joint, springs or liquid, the closed form otherwise.
+    fn evaluate_support(&self, g: DVec3) -> Result<crate::stability::Stability, StabilityError> {
+        match &self.core {
+            Some(e) => e.evaluate(g),
+            None => self.support.evaluate(g),
+        }
+    }
+
     /// Rebuild the support if an articulated vehicle's articulation has
     /// moved; check a conventional one's steering angle against its limit.
     fn follow_steering(&mut self, sample: &Sample) -> Result<(), Fault> {
@@ -686,6 +700,9 @@ impl Monitor {
                     .map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
                 self.support = Support::new(&stance)
                     .map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
+                if self.core.is_some() {
+                    self.core = core_evaluator(&self.vehicle, Steering::Articulation { angle_rad });
+                }
                 self.articulation_rad = angle_rad;
                 Ok(())
             }
@@ -833,20 +850,21 @@ impl Monitor {
             // side, whatever the (huge, meaningless) index would say.
             overturned = true;
         } else if let Some(u) = up {
-            match self.support.evaluate(-u * STANDARD_GRAVITY_M_S2) {
+            match self.evaluate_support(-u * STANDARD_GRAVITY_M_S2) {
                 Ok(s) => {
                     let r = IndexReading::from_stability(&s);
                     if r.is_finite() {
                         static_index = Some(r);
                     }
                 }
-                Err(StabilityError::GravityNotIntoGround { .. }) => overturned = true,
+                Err(StabilityError::GravityNotIntoGround { .. })
+                | Err(StabilityError::NoEquilibrium { rolls_away: false }) => overturned = true,
                 Err(_) => {}
             }
         }
         let dynamic_index = f_lp
             .filter(|f| f.z > ON_ITS_SIDE_UP_Z * f.length())
-            .and_then(|f| self.support.evaluate(-f).ok())
+            .and_then(|f| self.evaluate_support(-f).ok())
             .map(|s| IndexReading::from_stability(&s))
             .filter(IndexReading::is_finite);
         let si = match (static_index, dynamic_index) {
@@ -916,4 +934,16 @@ impl Monitor {
             still: self.bias.is_still(),
         }
     }
+}
+
+/// The statics core's evaluator for a vehicle that needs it (a joint, tyre
+/// springs or liquid), with the documented default wheels; `None` for a
+/// rigid vehicle, whose closed-form support is exact.
+fn core_evaluator(
+    vehicle: &Vehicle,
+    steering: Steering,
+) -> Option<crate::measures::evaluator::Evaluator> {
+    let contacts = crate::mechanics::ContactSpec::defaults(vehicle);
+    let e = crate::measures::evaluator::Evaluator::new(vehicle, steering, &contacts).ok()?;
+    (e.rigid_support().is_none()).then_some(e)
 }
