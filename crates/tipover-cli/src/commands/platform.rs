@@ -31,7 +31,7 @@ pub struct Args {
     vehicle: PathBuf,
     /// Tilts to print, degrees: START:END:STEP or one value, each in [0, 89];
     /// at most 10000 values. The continuation itself steps by one degree and
-    /// brackets the events to 0.001 degree.
+    /// brackets the events to 0.005 degree and the tip to 0.001 degree.
     #[arg(long)]
     tilt: Sweep,
     /// Heading of the vehicle on the deck from the deck's uphill direction,

@@ -32,7 +32,7 @@ use crate::vehicle_io;
 /// stop_deg (a pivoting axle or oscillating joint reaching its stop),
 /// slide_deg (with --friction, where the friction needed under the wheels'
 /// conditions exceeds it) and first (slide or overturn, whichever comes
-/// first). Events are bracketed to 0.001 degree and the tip to 1e-5 degree;
+/// first). Events are bracketed to 0.005 degree and the tip to 0.001 degree;
 /// for a rigid vehicle on rigid contacts the tip is the closed form. The
 /// lateral and longitudinal minima are exact for a rigid vehicle and the
 /// lowest sampled heading otherwise.

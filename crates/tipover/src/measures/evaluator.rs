@@ -175,6 +175,12 @@ impl Evaluator {
         }
         let eq = self.equilibrium(g).map_err(no_equilibrium)?;
         let m = modes(&self.model, &eq, g);
+        if !m.roll_energy_m.is_finite() {
+            return Err(StabilityError::NoEdgeOfClass("lateral"));
+        }
+        if !m.pitch_energy_m.is_finite() {
+            return Err(StabilityError::NoEdgeOfClass("front or rear"));
+        }
         Ok(EnergyMargin {
             roll_m: m.roll_energy_m,
             pitch_m: m.pitch_energy_m,

@@ -124,10 +124,11 @@ pub const MAX_EVENTS: usize = 12;
 pub const TILT_STEP_RAD: f64 = core::f64::consts::PI / 180.0;
 /// The tilt is raised to this, rad (89 degrees).
 pub const MAX_TILT_RAD: f64 = 89.0 * core::f64::consts::PI / 180.0;
-/// Bracket of a tip or roll-away, rad (1e-5 degrees).
-pub const TIP_BRACKET_RAD: f64 = 1e-5 * core::f64::consts::PI / 180.0;
-/// Bracket of the other events, rad (0.001 degrees).
-pub const EVENT_BRACKET_RAD: f64 = 1e-3 * core::f64::consts::PI / 180.0;
+/// Bracket of a tip or roll-away, rad (1e-3 degrees: ten times finer than
+/// the 0.01 degree the events are asked to).
+pub const TIP_BRACKET_RAD: f64 = 1e-3 * core::f64::consts::PI / 180.0;
+/// Bracket of the other events, rad (0.005 degrees).
+pub const EVENT_BRACKET_RAD: f64 = 5e-3 * core::f64::consts::PI / 180.0;
 
 /// A path of gravities: the effective gravity in the ground's frame for a
 /// tilt, m/s^2.

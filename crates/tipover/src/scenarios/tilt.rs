@@ -94,7 +94,7 @@ pub fn tilt_on<G: Ground + ?Sized>(
     // away otherwise.
     let solver = Solver::new(&model, ground);
     let mut s = loss.state;
-    let g = path(loss.angle_rad - crate::mechanics::continuation::TIP_BRACKET_RAD);
+    let g = path((loss.angle_rad - crate::mechanics::continuation::TIP_BRACKET_RAD).max(0.0));
     let weakest = solver.solve(&mut s, g).ok().and_then(|eq| {
         let m = crate::measures::modes::modes(&model, &eq, g);
         [
@@ -138,7 +138,7 @@ pub fn tilt_on<G: Ground + ?Sized>(
 
 /// An equilibrium lost while the weakest tipping mode still has this much
 /// margin was lost by rolling away (rad, 0.05 degree; a tip brackets it to
-/// 1e-5 degree).
+/// 1e-3 degree).
 const LOSS_MARGIN_RAD: f64 = 0.05 * core::f64::consts::PI / 180.0;
 
 /// Where the continuation's tip of a rigid body lies this close to the
