@@ -253,9 +253,15 @@ pub fn overturn<G: Ground + ?Sized>(
     if super::kinematics::joint_held_by_friction(model) {
         return Err(OverturnError::HeldByFriction);
     }
-    let solver = Solver::new(model, ground);
+    // A step's solve that has turned a body by more than a jump may (and
+    // the stops allow) has lost its equilibrium: give up then, not after
+    // the fall.
+    let stop = model.joint.and_then(|j| j.stop_rad).unwrap_or(0.0);
+    let fast =
+        Solver::new(model, ground).with_limits(2.0 * stop + 5.0 * FALL_RAD, 5.0 * FALL_TRAVEL);
+    let solver = &fast;
     let mut state = State::REFERENCE;
-    let level = solver
+    let level = Solver::new(model, ground)
         .solve(&mut state, path.gravity_m_s2(0.0))
         .map_err(OverturnError::Level)?;
     on_step(0.0, &level);

@@ -192,6 +192,10 @@ pub struct Solver<'a, G: ?Sized> {
     /// Stop stiffness, N m / rad.
     k_stop: f64,
     ramp_m: [f64; 4],
+    /// A body turned this far from the start has left it, rad.
+    excursion_rad: f64,
+    /// The vehicle carried this far (in its lengths) has left it.
+    travel: f64,
 }
 
 pub(crate) fn rot_axis(axis: DVec3, angle: f64) -> DMat3 {
@@ -305,7 +309,19 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             k_t,
             k_stop: w * l / super::model::RIGID_DEFLECTION,
             ramp_m,
+            excursion_rad: MAX_EXCURSION_RAD,
+            travel: MAX_TRAVEL,
         }
+    }
+
+    /// The same solver giving up sooner: a body turned by more than
+    /// `excursion_rad` or the vehicle carried by `travel` of its length has
+    /// left the equilibrium it started near (continuation, which only needs
+    /// to know that, uses this to fail fast).
+    pub fn with_limits(mut self, excursion_rad: f64, travel: f64) -> Self {
+        self.excursion_rad = excursion_rad.min(MAX_EXCURSION_RAD);
+        self.travel = travel.min(MAX_TRAVEL);
+        self
     }
 
     /// The model.
@@ -740,7 +756,9 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             follow = moved > FOLLOW_STEP;
             let turned = self.turned(&start, &state.config);
             let travel = (state.config.position_m - start.position_m).length() / l;
-            if turned[0] > MAX_EXCURSION_RAD || turned[1] > MAX_EXCURSION_RAD || travel > MAX_TRAVEL
+            if turned[0] > self.excursion_rad
+                || turned[1] > self.excursion_rad
+                || travel > self.travel
             {
                 return Err(self.ran_off(state, &start, lifted_on_the_way, turned));
             }
