@@ -26,31 +26,88 @@ use crate::vehicle_io;
 /// by braked wheels has no friction-free answer.
 #[derive(Debug, clap::Args)]
 pub struct Args {
-    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
-    #[arg(long)]
-    vehicle: PathBuf,
+    #[command(flatten)]
+    pub setup: Setup,
     /// Tilts to print, degrees: START:END:STEP or one value, each in [0, 89];
     /// at most 10000 values. The continuation itself steps by one degree and
     /// brackets the events to 0.005 degree and the tip to 0.001 degree.
     #[arg(long)]
     tilt: Sweep,
-    /// Heading of the vehicle on the deck from the deck's uphill direction,
-    /// degrees, anticlockwise seen from above.
-    #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
-    rotation: f64,
-    /// Plate heights under the rear left, rear right, front left and front
-    /// right wheels, metres, comma-separated, each within +-1.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
-    plates: Option<Vec<f64>>,
-    /// Tyre-ground friction coefficient (dimensionless), above 0 and at most 10.
-    #[arg(long)]
-    friction: Option<f64>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Text)]
     format: Format,
     /// Write to this file instead of stdout.
     #[arg(long)]
     output: Option<PathBuf>,
+}
+
+/// The vehicle on the platform: what `platform` and `plot platform` share.
+#[derive(Debug, clap::Args)]
+pub struct Setup {
+    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
+    #[arg(long)]
+    pub vehicle: PathBuf,
+    /// Heading of the vehicle on the deck from the deck's uphill direction,
+    /// degrees, anticlockwise seen from above.
+    #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
+    pub rotation: f64,
+    /// Plate heights under the rear left, rear right, front left and front
+    /// right wheels, metres, comma-separated, each within +-1.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub plates: Option<Vec<f64>>,
+    /// Tyre-ground friction coefficient (dimensionless), above 0 and at most 10.
+    #[arg(long)]
+    pub friction: Option<f64>,
+}
+
+/// A platform test run: the vehicle file, every step of the continuation,
+/// and the result (`None`: held by friction alone).
+pub struct Run {
+    pub file: tipover::file::VehicleFile,
+    pub plates_m: [f64; 4],
+    pub steps: Vec<PlatformStep>,
+    pub result: Option<tipover::scenarios::tilt::TiltResult>,
+}
+
+/// Check the setup's flags and run the test.
+pub fn simulate(s: &Setup) -> Result<Run> {
+    if !s.rotation.is_finite() {
+        bail!("--rotation must be a finite number of degrees");
+    }
+    crate::commands::circle::check_friction(s.friction)?;
+    let plates_m: [f64; 4] = match s.plates.as_deref() {
+        None => [0.0; 4],
+        Some(&[a, b, c, d]) => [a, b, c, d],
+        Some(p) => bail!("--plates: four heights are needed (rear left, rear right, front left, front right), {} given", p.len()),
+    };
+    let file = vehicle_io::load(&s.vehicle)?;
+    let mut steps = Vec::new();
+    let result = match platform_test(
+        &file.vehicle,
+        &file.contacts,
+        s.rotation.to_radians(),
+        plates_m,
+        s.friction,
+        |x| steps.push(x),
+    ) {
+        Ok(r) => Some(r),
+        Err(PlatformTestError::Tilt(TiltError::Overturn(OverturnError::HeldByFriction))) => None,
+        Err(PlatformTestError::Platform(e)) => bail!("--plates: {e}"),
+        Err(e) => {
+            return Err(vehicle_io::explain(
+                &s.vehicle,
+                &file,
+                "platform test",
+                e.into(),
+            ))
+        }
+    };
+    Ok(Run {
+        file,
+        plates_m,
+        steps,
+        result,
+    })
 }
 
 /// Most tilts printed.
@@ -121,38 +178,12 @@ pub fn run(args: &Args) -> Result<()> {
     if let Some(bad) = tilts.iter().find(|t| !(0.0..=89.0).contains(*t)) {
         bail!("--tilt {bad}: each tilt must be from 0 to 89 degrees");
     }
-    if !args.rotation.is_finite() {
-        bail!("--rotation must be a finite number of degrees");
-    }
-    crate::commands::circle::check_friction(args.friction)?;
-    let plates: [f64; 4] = match args.plates.as_deref() {
-        None => [0.0; 4],
-        Some(&[a, b, c, d]) => [a, b, c, d],
-        Some(p) => bail!("--plates: four heights are needed (rear left, rear right, front left, front right), {} given", p.len()),
-    };
-    let file = vehicle_io::load(&args.vehicle)?;
-    let mut steps = Vec::new();
-    let result = platform_test(
-        &file.vehicle,
-        &file.contacts,
-        args.rotation.to_radians(),
-        plates,
-        args.friction,
-        |s| steps.push(s),
-    );
-    let r = match result {
-        Ok(r) => Some(r),
-        Err(PlatformTestError::Tilt(TiltError::Overturn(OverturnError::HeldByFriction))) => None,
-        Err(PlatformTestError::Platform(e)) => bail!("--plates: {e}"),
-        Err(e) => {
-            return Err(vehicle_io::explain(
-                &args.vehicle,
-                &file,
-                "platform test",
-                e.into(),
-            ))
-        }
-    };
+    let Run {
+        file,
+        plates_m: plates,
+        steps,
+        result: r,
+    } = simulate(&args.setup)?;
     let rows = at_tilts(&steps, &tilts);
     let events: Vec<EventRow> = r
         .map(|r| {
@@ -212,7 +243,7 @@ pub fn run(args: &Args) -> Result<()> {
         Format::Json => {
             let doc = Document {
                 vehicle: &file.name,
-                rotation_deg: args.rotation,
+                rotation_deg: args.setup.rotation,
                 plates_m: plates,
                 steps: rows
                     .into_iter()
@@ -241,7 +272,7 @@ pub fn run(args: &Args) -> Result<()> {
                 "{}: tilting platform, heading {} deg from the deck's uphill, plates {:?} m\n\
                  (rear wheels {}, front wheels {})\n",
                 file.name,
-                args.rotation,
+                args.setup.rotation,
                 plates,
                 file.contacts.rear.name(),
                 file.contacts.front.name()

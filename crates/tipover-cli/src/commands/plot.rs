@@ -84,18 +84,8 @@ struct TiltArgs {
 /// Loads against tilt on a tilting platform (`-platform`).
 #[derive(Debug, clap::Args)]
 struct PlatformArgs {
-    /// Vehicle file (TOML, at most 1 MiB; see vehicles/README.md).
-    #[arg(long)]
-    vehicle: PathBuf,
-    /// Heading on the deck from its uphill direction, degrees.
-    #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
-    rotation: f64,
-    /// Plate heights under rear left, rear right, front left, front right, m.
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
-    plates: Option<Vec<f64>>,
-    /// Tyre-ground friction coefficient, above 0 and at most 10.
-    #[arg(long)]
-    friction: Option<f64>,
+    #[command(flatten)]
+    setup: crate::commands::platform::Setup,
     #[command(flatten)]
     out: OutArgs,
 }
@@ -216,26 +206,11 @@ fn run_tilt(a: &TiltArgs) -> Result<Vec<PathBuf>> {
 }
 
 fn run_platform(a: &PlatformArgs) -> Result<Vec<PathBuf>> {
-    if !a.rotation.is_finite() {
-        anyhow::bail!("--rotation must be a finite number of degrees");
-    }
-    crate::commands::circle::check_friction(a.friction)?;
-    let plates = match a.plates.as_deref() {
-        None => [0.0; 4],
-        Some(&[p0, p1, p2, p3]) => [p0, p1, p2, p3],
-        Some(p) => anyhow::bail!("--plates: four heights are needed (rear left, rear right, front left, front right), {} given", p.len()),
+    let run = crate::commands::platform::simulate(&a.setup)?;
+    let Some(r) = run.result else {
+        anyhow::bail!("{}: the free joint is held by friction alone (braked wheels on both sides of it): there is no friction-free answer to draw", a.setup.vehicle.display());
     };
-    let file = vehicle_io::load(&a.vehicle)?;
-    let mut steps = Vec::new();
-    let r = tipover::scenarios::platform::platform_test(
-        &file.vehicle,
-        &file.contacts,
-        a.rotation.to_radians(),
-        plates,
-        a.friction,
-        |s| steps.push(s),
-    )
-    .map_err(|e| vehicle_io::explain(&a.vehicle, &file, "platform test", e.into()))?;
+    let (file, steps) = (run.file, run.steps);
     let tyres = ["rl", "rr", "fl", "fr"];
     let events = r
         .overturn
@@ -253,7 +228,7 @@ fn run_platform(a: &PlatformArgs) -> Result<Vec<PathBuf>> {
     let fig = tipover_plot::PlatformLoads::new(
         format!(
             "{}: tilting platform, heading {} deg",
-            file.name, a.rotation
+            file.name, a.setup.rotation
         ),
         steps.iter().map(|s| s.tilt_rad.to_degrees()).collect(),
         steps.iter().map(|s| s.loads_n).collect(),
@@ -261,7 +236,7 @@ fn run_platform(a: &PlatformArgs) -> Result<Vec<PathBuf>> {
     )?;
     write_figure(
         &a.out.out_dir,
-        &format!("{}-platform", stem(&a.vehicle)),
+        &format!("{}-platform", stem(&a.setup.vehicle)),
         &fig,
         Size::WIDE,
         a.out.format,
