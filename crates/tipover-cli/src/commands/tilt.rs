@@ -24,9 +24,10 @@ use crate::vehicle_io;
 /// from above, in degrees: 0 nose uphill, 90 left side downhill, 180 nose
 /// downhill, 270 right side downhill. Angles in degrees. Columns:
 /// overturn_deg (where it tips; empty when it does not), outcome (tip,
-/// rolls-away: it rolls on its wheels before it tips, held-by-friction: a
-/// free joint between braked axles has no friction-free answer, or stable
-/// up to 89 degrees), edge (the side of the support it tips over), part
+/// rolls-away: it rolls on its wheels before it tips, at rolls_away_deg,
+/// for example on open differentials once a wheel of each axle has lifted;
+/// held-by-friction: a free joint between braked axles has no
+/// friction-free answer; or stable up to 89 degrees), edge (the side of the support it tips over), part
 /// (whole, or with an oscillating joint the half that goes first),
 /// first_lift_deg and lift (the first tyre to lift: rl, rr, fl, fr),
 /// stop_deg (a pivoting axle or oscillating joint reaching its stop),
@@ -67,6 +68,8 @@ pub struct Point {
     pub heading_deg: f64,
     pub overturn_deg: Option<f64>,
     pub outcome: &'static str,
+    /// Where it rolls away instead of tipping.
+    pub rolls_away_deg: Option<f64>,
     pub edge: Option<&'static str>,
     #[serde(skip)]
     pub edge_side: Option<EdgeSide>,
@@ -114,6 +117,7 @@ pub fn point(
         heading_deg,
         overturn_deg: None,
         outcome: "stable",
+        rolls_away_deg: None,
         edge: None,
         edge_side: None,
         part: None,
@@ -141,6 +145,7 @@ pub fn point(
     let end = o.tip.or(rolls);
     Ok(Point {
         overturn_deg: deg(o.tip),
+        rolls_away_deg: if o.tip.is_none() { deg(rolls) } else { None },
         outcome: if o.tip.is_some() {
             "tip"
         } else if o.rolls_away {
@@ -225,15 +230,16 @@ pub fn run(args: &Args) -> Result<()> {
         Format::Csv => {
             writeln!(
                 out,
-                "heading_deg,overturn_deg,outcome,edge,part,first_lift_deg,lift,stop_deg,slide_deg,first"
+                "heading_deg,overturn_deg,outcome,rolls_away_deg,edge,part,first_lift_deg,lift,stop_deg,slide_deg,first"
             )?;
             for p in &map {
                 writeln!(
                     out,
-                    "{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{}",
                     p.heading_deg,
                     o(p.overturn_deg, 4),
                     p.outcome,
+                    o(p.rolls_away_deg, 4),
                     p.edge.unwrap_or(""),
                     p.part.unwrap_or(""),
                     o(p.first_lift_deg, 4),
@@ -255,6 +261,7 @@ pub fn run(args: &Args) -> Result<()> {
                     .into_iter()
                     .map(|p| Point {
                         overturn_deg: r6(p.overturn_deg),
+                        rolls_away_deg: r6(p.rolls_away_deg),
                         first_lift_deg: r6(p.first_lift_deg),
                         stop_deg: r6(p.stop_deg),
                         slide_deg: r6(p.slide_deg),
@@ -281,10 +288,11 @@ pub fn run(args: &Args) -> Result<()> {
             )?;
             writeln!(
                 out,
-                "{:>11} {:>12} {:<16} {:<5} {:<10} {:>14} {:<4} {:>8} {:>9}",
+                "{:>11} {:>12} {:<16} {:>14} {:<5} {:<10} {:>14} {:<4} {:>8} {:>9}",
                 "heading_deg",
                 "overturn_deg",
                 "outcome",
+                "rolls_away_deg",
                 "edge",
                 "part",
                 "first_lift_deg",
@@ -296,10 +304,11 @@ pub fn run(args: &Args) -> Result<()> {
             for p in &map {
                 writeln!(
                     out,
-                    "{:>11} {:>12} {:<16} {:<5} {:<10} {:>14} {:<4} {:>8} {:>9}",
+                    "{:>11} {:>12} {:<16} {:>14} {:<5} {:<10} {:>14} {:<4} {:>8} {:>9}",
                     p.heading_deg,
                     t(p.overturn_deg),
                     p.outcome,
+                    t(p.rolls_away_deg),
                     p.edge.unwrap_or(""),
                     p.part.unwrap_or(""),
                     t(p.first_lift_deg),

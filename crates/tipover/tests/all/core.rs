@@ -438,3 +438,34 @@ fn the_wheel_whose_spring_would_pull_is_the_one_that_lifts() {
         assert!((total - v.mass_kg() * -g.z).abs() < 1e-6 * total);
     }
 }
+
+/// On open differentials a tractor standing on a slope is held by its
+/// drivelines: once a wheel of each axle has lifted, the other wheel of each
+/// turns freely and it rolls away (at heading 45 degrees, after the front
+/// right and then the rear right wheel lift); braked, the same tractor tips
+/// where the support polygon's closed form says.
+#[test]
+fn open_differentials_let_it_roll_once_a_wheel_of_each_axle_lifts() {
+    let v = shipped("mazzetto2013-articulated.toml");
+    let h = 45f64.to_radians();
+    let r = tilt(&v, &ContactSpec::defaults(&v), h, None).unwrap();
+    let lifts: Vec<usize> = r
+        .overturn
+        .events()
+        .iter()
+        .flatten()
+        .filter_map(|e| match e.kind {
+            EventKind::Lift(i) => Some(i),
+            _ => None,
+        })
+        .collect();
+    let loss = r.overturn.loss().unwrap();
+    assert_eq!(loss.kind, EventKind::RollsAway, "{:?}", r.overturn.events());
+    assert_eq!(lifts.first(), Some(&3), "front right first: {lifts:?}");
+    // Just before it rolls, both right wheels are off the ground.
+    assert_eq!(loss.loaded, [true, false, true, false]);
+    let braked = core_tip_rad(&v, &ContactSpec::braked(), h);
+    let want = static_overturn(&v.stance_straight(), h).unwrap().angle_rad;
+    assert!((braked - want).abs() < ANGLE_TOL);
+    assert!(loss.angle_rad < want);
+}
