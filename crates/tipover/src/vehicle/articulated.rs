@@ -199,7 +199,7 @@ impl Articulated {
         let m = rs.mass_kg + fs.mass_kg;
         let cg = (cg_r * rs.mass_kg + cg_f * fs.mass_kg) / m;
         let h = (rs.cg.height_m * rs.mass_kg + fs.cg.height_m * fs.mass_kg) / m;
-        let (cg_m, _) = super::tank::place(
+        let cg_m = super::tank::place(
             &self.tanks,
             |b| if b == super::Body::Front { front } else { rear },
             m,

@@ -256,7 +256,7 @@ impl Conventional {
             }
         };
         let cg = f.point(s.cg.forward_m, s.cg.left_m);
-        let (cg_m, _) = super::tank::place(
+        let cg_m = super::tank::place(
             &self.tanks,
             |_| f,
             s.mass_kg,

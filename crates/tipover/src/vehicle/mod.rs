@@ -12,8 +12,7 @@ mod tank;
 
 pub use added_mass::{AddedMass, AddedMassError, Body};
 pub use tank::{
-    box_liquid_centroid, cylinder_liquid_centroid, Liquid, PlacedTank, TankShape, TankSpec,
-    MAX_TANKS,
+    box_liquid_centroid, cylinder_liquid_centroid, PlacedTank, TankShape, TankSpec, MAX_TANKS,
 };
 
 pub use articulated::{Articulated, ArticulatedSpec, HalfSpec};

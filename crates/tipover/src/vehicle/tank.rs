@@ -127,65 +127,6 @@ impl PlacedTank {
     }
 }
 
-/// The liquid carried by a stance: its tanks and the dry part of the vehicle.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Liquid {
-    tanks: [PlacedTank; MAX_TANKS],
-    count: usize,
-    /// Mass without the liquid, kg.
-    pub dry_mass_kg: f64,
-    /// Centre of gravity without the liquid, stance frame, m.
-    pub dry_cg_m: DVec3,
-}
-
-const NO_TANK: PlacedTank = PlacedTank {
-    floor_m: DVec3::ZERO,
-    x: DVec2::X,
-    size_m: DVec3::ONE,
-    shape: TankShape::Box,
-    fill_fraction: 0.0,
-    liquid_kg: 0.0,
-};
-
-impl Liquid {
-    /// Tanks placed for a stance; `None` when there are none.
-    pub(crate) fn new(tanks: &[PlacedTank], dry_mass_kg: f64, dry_cg_m: DVec3) -> Option<Self> {
-        if tanks.is_empty() {
-            return None;
-        }
-        let mut list = [NO_TANK; MAX_TANKS];
-        let count = tanks.len().min(MAX_TANKS);
-        list[..count].copy_from_slice(&tanks[..count]);
-        Some(Self {
-            tanks: list,
-            count,
-            dry_mass_kg,
-            dry_cg_m,
-        })
-    }
-
-    /// The tanks.
-    pub fn tanks(&self) -> &[PlacedTank] {
-        &self.tanks[..self.count]
-    }
-
-    /// Total mass, kg.
-    pub fn total_mass_kg(&self) -> f64 {
-        self.dry_mass_kg + self.tanks().iter().map(|t| t.liquid_kg).sum::<f64>()
-    }
-
-    /// The system centre of gravity with the liquid settled under `g`.
-    pub fn cg_m(&self, g: DVec3) -> DVec3 {
-        let mut m = self.dry_mass_kg;
-        let mut moment = self.dry_cg_m * self.dry_mass_kg;
-        for t in self.tanks() {
-            m += t.liquid_kg;
-            moment += t.liquid_cg_m(g) * t.liquid_kg;
-        }
-        moment / m
-    }
-}
-
 /// Centroid of the liquid in a box tank (frame: floor centre, x length,
 /// y width, z up) of inside size `size` and fill `fill`, under gravity `g`
 /// in that frame. Empty and full tanks have it at the box's fill centre.
@@ -357,21 +298,20 @@ fn clipped_centroid(size: DVec3, fill: f64, g: DVec3) -> DVec3 {
     }
 }
 
-/// Place a vehicle's tanks in a stance: each in the frame of its body. Gives
-/// the system centre of gravity with the liquid at rest (level with the
-/// body) and the liquid's description, `None` without tanks.
+/// Place a vehicle's tanks in a stance, each in the frame of its body: the
+/// system centre of gravity with the liquid at rest (level with the body).
 pub(crate) fn place(
     tanks: &[Option<TankSpec>; MAX_TANKS],
     frame_of: impl Fn(Body) -> crate::stance::Frame2,
     dry_mass_kg: f64,
     dry_cg_m: DVec3,
-) -> (DVec3, Option<Liquid>) {
-    let mut placed = [NO_TANK; MAX_TANKS];
-    let mut n = 0;
+) -> DVec3 {
+    let mut mass = dry_mass_kg;
+    let mut moment = dry_cg_m * dry_mass_kg;
     for t in tanks.iter().flatten() {
         let f = frame_of(t.body);
         let p = f.point(t.at.forward_m, t.at.left_m);
-        placed[n] = PlacedTank {
+        let placed = PlacedTank {
             floor_m: DVec3::new(p.x, p.y, t.at.height_m),
             x: f.x,
             size_m: DVec3::new(t.length_m, t.width_m, t.height_m),
@@ -379,12 +319,10 @@ pub(crate) fn place(
             fill_fraction: t.fill_fraction,
             liquid_kg: t.liquid_kg(),
         };
-        n += 1;
+        mass += placed.liquid_kg;
+        moment += placed.liquid_cg_m(DVec3::NEG_Z) * placed.liquid_kg;
     }
-    match Liquid::new(&placed[..n], dry_mass_kg, dry_cg_m) {
-        None => (dry_cg_m, None),
-        Some(l) => (l.cg_m(DVec3::NEG_Z), Some(l)),
-    }
+    moment / mass
 }
 
 /// The circular segment of a disc of radius `r` beyond a chord at distance
