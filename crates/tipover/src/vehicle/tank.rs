@@ -306,6 +306,10 @@ pub(crate) fn place(
     dry_mass_kg: f64,
     dry_cg_m: DVec3,
 ) -> DVec3 {
+    if tanks.iter().all(Option::is_none) {
+        // The dry centre of gravity exactly (m x / m would round).
+        return dry_cg_m;
+    }
     let mut mass = dry_mass_kg;
     let mut moment = dry_cg_m * dry_mass_kg;
     for t in tanks.iter().flatten() {
