@@ -142,9 +142,11 @@ pub fn tilt_on<G: Ground + ?Sized>(
 const LOSS_MARGIN_RAD: f64 = 0.05 * core::f64::consts::PI / 180.0;
 
 /// Where the continuation's tip of a rigid body lies this close to the
-/// closed form, the closed form is reported (rad, 0.01 degree: the
-/// penalty contacts bring about 1e-3 degree).
-const CLOSED_FORM_AGREEMENT_RAD: f64 = 0.01 * core::f64::consts::PI / 180.0;
+/// closed form, the closed form is reported (rad, 0.1 degree: the penalty
+/// contacts bring about 1e-3 degree, and near a polygon corner the
+/// continuation holds on up to 0.06 degree past the edge; a farther tip is
+/// another mechanism and is kept).
+const CLOSED_FORM_AGREEMENT_RAD: f64 = 0.1 * core::f64::consts::PI / 180.0;
 
 /// [`tilt_on`] on a flat plane: one heading of the stability map.
 pub fn tilt(
