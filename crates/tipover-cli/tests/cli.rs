@@ -664,3 +664,45 @@ fn platform_prints_loads_events_and_the_overturn() {
     ]);
     refused(&o, &["--plates", "plate 2"]);
 }
+
+#[test]
+fn imu_sim_sizes_have_stated_limits() {
+    let v = "vehicles/mazzetto2013-articulated.toml";
+    let o = tipover(&[
+        "imu-sim",
+        "--vehicle",
+        v,
+        "--scenario",
+        "tilt",
+        "--duration-s",
+        "1e9",
+    ]);
+    refused(&o, &["--duration-s", "36000"]);
+    let o = tipover(&[
+        "imu-sim",
+        "--vehicle",
+        v,
+        "--scenario",
+        "tilt",
+        "--rate-hz",
+        "1e9",
+    ]);
+    refused(&o, &["--rate-hz", "10000"]);
+    let o = tipover(&[
+        "imu-sim",
+        "--vehicle",
+        v,
+        "--scenario",
+        "tilt",
+        "--rate-hz",
+        "10000",
+        "--duration-s",
+        "20000",
+    ]);
+    refused(&o, &["10000000 samples"]);
+    let h = stdout(&tipover(&["imu-sim", "--help"]));
+    assert!(
+        h.contains("at most 36000") && h.contains("from 1 to 10000"),
+        "{h}"
+    );
+}

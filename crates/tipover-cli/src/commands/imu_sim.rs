@@ -29,11 +29,12 @@ pub struct Args {
     /// The scenario.
     #[arg(long, value_enum)]
     scenario: ScenarioKind,
-    /// Sample rate, Hz.
+    /// Sample rate, Hz, from 1 to 10000.
     #[arg(long, default_value_t = 100.0)]
     rate_hz: f64,
-    /// Length, s [default: tilt: until 1 s after the table stops; circle: one
-    /// lap; bump: 2 s after the rear wheel has left the bump].
+    /// Length, s, at most 36000 (and at most 10000000 samples) [default:
+    /// tilt: until 1 s after the table stops; circle: one lap; bump: 2 s
+    /// after the rear wheel has left the bump].
     #[arg(long)]
     duration_s: Option<f64>,
     /// Seed of the noise.
@@ -121,6 +122,13 @@ pub enum BumpSide {
 
 const HEADER: &str = "t_s,ax,ay,az,gx,gy,gz,speed_m_s,articulation_deg,true_roll_deg,true_pitch_deg,true_si_static_roll,true_si_static_pitch,true_si_dynamic_roll,true_si_dynamic_pitch";
 
+/// Highest sample rate, Hz.
+pub const MAX_RATE_HZ: f64 = 10_000.0;
+/// Longest trace, s (ten hours).
+pub const MAX_DURATION_S: f64 = 36_000.0;
+/// Most samples in a trace.
+pub const MAX_SAMPLES: f64 = 10_000_000.0;
+
 pub fn run(args: &Args) -> Result<()> {
     let file = vehicle_io::load(&args.vehicle)?;
     let vehicle = file.vehicle;
@@ -193,6 +201,25 @@ pub fn run(args: &Args) -> Result<()> {
         },
     };
     let duration_s = args.duration_s.unwrap_or(default_duration_s);
+    if !(1.0..=MAX_RATE_HZ).contains(&args.rate_hz) {
+        anyhow::bail!(
+            "--rate-hz {}: the sample rate must be from 1 to {MAX_RATE_HZ} Hz",
+            crate::output::shown(args.rate_hz)
+        );
+    }
+    if !(duration_s > 0.0 && duration_s <= MAX_DURATION_S) {
+        anyhow::bail!(
+            "--duration-s {}: the length must be above 0 and at most {MAX_DURATION_S} s",
+            crate::output::shown(duration_s)
+        );
+    }
+    if duration_s * args.rate_hz > MAX_SAMPLES {
+        anyhow::bail!(
+            "--duration-s {} at --rate-hz {}: more than the limit of {MAX_SAMPLES} samples",
+            crate::output::shown(duration_s),
+            crate::output::shown(args.rate_hz)
+        );
+    }
     let trace = Trace::new(
         &vehicle,
         scenario,
