@@ -4,52 +4,7 @@
 
 use tipover::file::{parse_vehicle, FileError};
 
-const CONVENTIONAL: &str = r#"kind = "conventional"
-name = "test"
-mass_kg = 950
-wheelbase_m = 1.20
-max_steer_deg = 45
-
-[cg]
-forward_m = 0.80
-left_m = 0.0
-height_m = 0.60
-
-[front_axle]
-track_m = 0.60
-tyre_width_m = 0.26
-
-[rear_axle]
-track_m = 0.80
-tyre_width_m = 0.20
-"#;
-
-const ARTICULATED: &str = r#"kind = "articulated"
-name = "test"
-max_articulation_deg = 40
-
-[front]
-mass_kg = 570
-joint_to_axle_m = 0.60
-track_m = 0.70
-tyre_width_m = 0.20
-
-[front.cg]
-forward_m = 0.0
-left_m = 0.0
-height_m = 0.35
-
-[rear]
-mass_kg = 380
-joint_to_axle_m = 0.60
-track_m = 0.70
-tyre_width_m = 0.20
-
-[rear.cg]
-forward_m = 0.0
-left_m = 0.0
-height_m = 0.35
-"#;
+use crate::vehicle_files::{ARTICULATED, CONVENTIONAL};
 
 const TANK: &str = "\n[[tank]]\nname = \"sprayer\"\nforward_m = -0.25\nleft_m = 0\nfloor_m = 0.55\nlength_m = 0.5\nwidth_m = 0.7\nheight_m = 0.6\nfill = 0.5\ndensity_kg_m3 = 1000\n";
 

@@ -3,7 +3,8 @@
 
 use tipover::file::{parse_vehicle, FileError};
 
-const CONVENTIONAL: &str = r#"kind = "conventional"
+/// A minimal conventional tractor file (the publication's).
+pub const CONVENTIONAL: &str = r#"kind = "conventional"
 name = "test"
 mass_kg = 950
 wheelbase_m = 1.20
@@ -23,7 +24,8 @@ track_m = 0.80
 tyre_width_m = 0.20
 "#;
 
-const ARTICULATED: &str = r#"kind = "articulated"
+/// A minimal articulated tractor file (the publication's).
+pub const ARTICULATED: &str = r#"kind = "articulated"
 name = "test"
 max_articulation_deg = 40
 
