@@ -498,15 +498,13 @@ pub(crate) fn cg_height(field: &'static str, value: f64) -> Result<f64, VehicleE
 
 pub(crate) fn limit_angle(field: &'static str, value: f64) -> Result<f64, VehicleError> {
     finite(field, value)?;
-    if (MIN_LIMIT_ANGLE_RAD..=MAX_LIMIT_ANGLE_RAD).contains(&value) {
-        Ok(value)
-    } else {
-        Err(VehicleError {
-            field,
-            value,
-            problem: Problem::AngleOutOfRange,
-        })
-    }
+    within(
+        field,
+        value,
+        MIN_LIMIT_ANGLE_RAD,
+        MAX_LIMIT_ANGLE_RAD,
+        Problem::AngleOutOfRange,
+    )
 }
 
 /// The stop of a pivoting axle or roll joint, in
