@@ -1,0 +1,361 @@
+//! ESRI ASCII grids (`.asc`): a header (`ncols`, `nrows`, `xllcorner` or
+//! `xllcenter`, `yllcorner` or `yllcenter`, `cellsize` or `dx` and `dy`,
+//! optional `NODATA_value`) and the rows from north to south. The CRS comes
+//! from a `.prj` beside it (WKT): `PROJCS` is projected (metres, or the
+//! unit it names), `GEOGCS` alone geographic; without one, coordinates are
+//! taken as metres and the output says so.
+//!
+//! The values are read a token at a time, so memory is the heights alone.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+
+use crate::dem::{check_size, Crs, Dem, DemBuilder, DemError, Georef};
+use crate::geotiff::ReadOptions;
+
+/// Longest token (a number or a header word), bytes.
+const MAX_TOKEN: usize = 64;
+/// Largest `.prj`, bytes.
+const MAX_PRJ_BYTES: u64 = 64 << 10;
+
+/// Read an ESRI ASCII grid.
+pub fn read(path: &Path, options: ReadOptions) -> Result<Dem, DemError> {
+    let name = path.display().to_string();
+    let io = |source| DemError::Io {
+        file: name.clone(),
+        source,
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(DemError::format(
+            &name,
+            "not a regular file (a folder, device or pipe)",
+        ));
+    }
+    let mut t = Tokens {
+        r: BufReader::new(File::open(path).map_err(io)?),
+        line: 1,
+    };
+    let mut header: Vec<(String, f64)> = Vec::new();
+    let first_value;
+    loop {
+        let Some(tok) = t.next(&name)? else {
+            return Err(DemError::format(&name, "ends inside the header"));
+        };
+        if tok.starts_with(|c: char| c.is_ascii_alphabetic()) {
+            let key = tok.to_ascii_lowercase();
+            let Some(v) = t.next(&name)? else {
+                return Err(DemError::format(
+                    &name,
+                    format!("header `{tok}` has no value"),
+                ));
+            };
+            let v: f64 = v.parse().map_err(|_| {
+                DemError::format(
+                    &name,
+                    format!(
+                        "line {}: header `{tok}` value {v:?} is not a number",
+                        t.line
+                    ),
+                )
+            })?;
+            if header.len() > 16 {
+                return Err(DemError::format(
+                    &name,
+                    "the header has more than 16 entries",
+                ));
+            }
+            header.push((key, v));
+        } else {
+            first_value = tok;
+            break;
+        }
+    }
+    let get = |k: &str| header.iter().find(|(key, _)| key == k).map(|(_, v)| *v);
+    let need =
+        |k: &str| get(k).ok_or_else(|| DemError::format(&name, format!("the header has no `{k}`")));
+    let count = |k: &str| -> Result<u64, DemError> {
+        let v = need(k)?;
+        if !(v >= 0.0 && v.fract() == 0.0 && v <= 1e12) {
+            return Err(DemError::format(
+                &name,
+                format!("`{k}` {v} is not a whole number of cells"),
+            ));
+        }
+        Ok(v as u64)
+    };
+    let (cols, rows) = (count("ncols")?, count("nrows")?);
+    check_size(&name, cols, rows, options.max_cells)?;
+    let (dx, dy) = match (get("cellsize"), get("dx"), get("dy")) {
+        (Some(c), _, _) => (c, c),
+        (None, Some(dx), Some(dy)) => (dx, dy),
+        _ => {
+            return Err(DemError::format(
+                &name,
+                "the header has no `cellsize` (nor `dx` and `dy`)",
+            ))
+        }
+    };
+    if !(dx.is_finite() && dy.is_finite() && dx > 0.0 && dy > 0.0) {
+        return Err(DemError::format(
+            &name,
+            format!("cell size {dx} x {dy} must be positive"),
+        ));
+    }
+    let (x_ll, x_centre) = match (get("xllcorner"), get("xllcenter")) {
+        (Some(x), _) => (x, false),
+        (None, Some(x)) => (x, true),
+        _ => {
+            return Err(DemError::format(
+                &name,
+                "missing georeferencing: the header has no `xllcorner` or `xllcenter`",
+            ))
+        }
+    };
+    let (y_ll, y_centre) = match (get("yllcorner"), get("yllcenter")) {
+        (Some(y), _) => (y, false),
+        (None, Some(y)) => (y, true),
+        _ => {
+            return Err(DemError::format(
+                &name,
+                "missing georeferencing: the header has no `yllcorner` or `yllcenter`",
+            ))
+        }
+    };
+    if !(x_ll.is_finite() && y_ll.is_finite()) {
+        return Err(DemError::format(
+            &name,
+            "the lower-left corner is not finite",
+        ));
+    }
+    let nodata = get("nodata_value");
+    // Centre of the top-left cell.
+    let x0 = if x_centre { x_ll } else { x_ll + 0.5 * dx };
+    let y_bottom_centre = if y_centre { y_ll } else { y_ll + 0.5 * dy };
+    let y0 = y_bottom_centre + (rows as f64 - 1.0) * dy;
+    let crs = prj_crs(path, &name)?;
+    if let Crs::Geographic { .. } = crs {
+        if !(y0.abs() <= 90.0 && y_bottom_centre.abs() <= 90.0) {
+            return Err(DemError::format(
+                &name,
+                format!(
+                    "geographic grid with latitudes {y_bottom_centre} to {y0} beyond +-90 degrees"
+                ),
+            ));
+        }
+    }
+    let (cols, rows) = (cols as usize, rows as usize);
+    let mut b = DemBuilder::new(cols, rows, 1.0);
+    let mut tok = Some(first_value);
+    for k in 0..cols * rows {
+        let Some(s) = tok.take() else {
+            return Err(DemError::format(
+                &name,
+                format!("ends after {k} of {} values ({cols} x {rows})", cols * rows),
+            ));
+        };
+        let v: f64 = s.parse().map_err(|_| {
+            DemError::format(
+                &name,
+                format!("line {}: value {s:?} is not a number", t.line),
+            )
+        })?;
+        let is_nodata = nodata.is_some_and(|n| v == n) || !v.is_finite();
+        b.set(k % cols, k / cols, (!is_nodata).then_some(v));
+        if k + 1 < cols * rows {
+            tok = t.next(&name)?;
+        }
+    }
+    if t.next(&name)?.is_some() {
+        return Err(DemError::format(
+            &name,
+            format!("has more values than {cols} x {rows}"),
+        ));
+    }
+    let georef = Georef {
+        x0,
+        y0,
+        dx,
+        dy: -dy,
+        crs,
+        geokeys: None,
+    };
+    b.finish(&name, georef, nodata)
+}
+
+/// The CRS from the `.prj` beside the grid, if there is one.
+fn prj_crs(path: &Path, name: &str) -> Result<Crs, DemError> {
+    let prj = path.with_extension("prj");
+    let Ok(meta) = std::fs::metadata(&prj) else {
+        return Ok(Crs::UnknownMetres);
+    };
+    if !meta.is_file() || meta.len() > MAX_PRJ_BYTES {
+        return Err(DemError::format(
+            name,
+            format!(
+                "{} is not a small regular file (at most {MAX_PRJ_BYTES} bytes)",
+                prj.display()
+            ),
+        ));
+    }
+    let text = std::fs::read_to_string(&prj).map_err(|source| DemError::Io {
+        file: prj.display().to_string(),
+        source,
+    })?;
+    let upper = text.to_ascii_uppercase();
+    let epsg = last_epsg(&upper);
+    if upper.contains("PROJCS") || upper.contains("PROJCRS") {
+        let unit_m = if upper.contains("FOOT_US") || upper.contains("US SURVEY FOOT") {
+            1200.0 / 3937.0
+        } else if upper.contains("UNIT[\"FOOT") {
+            0.3048
+        } else {
+            1.0
+        };
+        Ok(Crs::Projected { epsg, unit_m })
+    } else if upper.contains("GEOGCS") || upper.contains("GEOGCRS") {
+        Ok(Crs::Geographic { epsg })
+    } else {
+        Err(DemError::format(
+            name,
+            format!(
+                "{}: not a WKT coordinate system (no PROJCS or GEOGCS)",
+                prj.display()
+            ),
+        ))
+    }
+}
+
+/// The last `AUTHORITY["EPSG","n"]` of a WKT (the CRS's own comes last).
+fn last_epsg(wkt: &str) -> Option<u32> {
+    let at = wkt.rfind("AUTHORITY[\"EPSG\",\"")?;
+    let rest = &wkt[at + 18..];
+    rest[..rest.find('"')?].parse().ok()
+}
+
+/// Whitespace-separated tokens with the line number.
+struct Tokens<R> {
+    r: R,
+    line: usize,
+}
+
+impl<R: BufRead> Tokens<R> {
+    fn next(&mut self, name: &str) -> Result<Option<String>, DemError> {
+        let mut tok = Vec::new();
+        loop {
+            let buf = self.r.fill_buf().map_err(|source| DemError::Io {
+                file: name.to_string(),
+                source,
+            })?;
+            if buf.is_empty() {
+                break;
+            }
+            let mut used = 0;
+            let mut done = false;
+            for &c in buf {
+                used += 1;
+                if c.is_ascii_whitespace() {
+                    if c == b'\n' {
+                        self.line += 1;
+                    }
+                    if !tok.is_empty() {
+                        done = true;
+                        break;
+                    }
+                } else {
+                    if tok.len() >= MAX_TOKEN {
+                        return Err(DemError::format(
+                            name,
+                            format!("line {}: a token longer than {MAX_TOKEN} bytes (not an ASCII grid?)", self.line),
+                        ));
+                    }
+                    tok.push(c);
+                }
+            }
+            self.r.consume(used);
+            if done {
+                break;
+            }
+        }
+        if tok.is_empty() {
+            return Ok(None);
+        }
+        String::from_utf8(tok).map(Some).map_err(|_| {
+            DemError::format(
+                name,
+                format!("line {}: not UTF-8 text (not an ASCII grid?)", self.line),
+            )
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    fn tmp(tag: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("tipover-asc-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_grid_reads_with_its_corner_and_nodata() {
+        let d = tmp("ok");
+        let p = write(
+            &d,
+            "g.asc",
+            "ncols 3\nnrows 2\nxllcorner 100\nyllcorner 200\ncellsize 10\nNODATA_value -9999\n1 2 3\n4 -9999 6\n",
+        );
+        let dem = read(&p, ReadOptions::DEFAULT).unwrap();
+        assert_eq!((dem.cols(), dem.rows()), (3, 2));
+        assert_eq!(dem.height_m(0, 0), Some(1.0));
+        assert_eq!(dem.height_m(1, 1), None);
+        // The centre of the top-left cell: half a cell in from the corner, top row.
+        let (x, y) = dem.grid_to_crs(0.0, 0.0);
+        assert!((x - 105.0).abs() < 1e-12 && (y - 215.0).abs() < 1e-12);
+        assert_eq!(dem.georef.crs, Crs::UnknownMetres);
+    }
+
+    #[test]
+    fn bad_grids_are_errors_that_name_the_file() {
+        let d = tmp("bad");
+        for (text, want) in [
+            (
+                "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n4 5\n",
+                "ends after 5",
+            ),
+            (
+                "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n4 5 x\n",
+                "not a number",
+            ),
+            (
+                "ncols 3\nnrows 2\nyllcorner 0\ncellsize 1\n1 2 3\n4 5 6\n",
+                "xllcorner",
+            ),
+            (
+                "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize -1\n1 2 3\n4 5 6\n",
+                "positive",
+            ),
+            (
+                "ncols 300000\nnrows 300000\nxllcorner 0\nyllcorner 0\ncellsize 1\n1\n",
+                "too large",
+            ),
+            (
+                "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3 4 5\n",
+                "more values",
+            ),
+        ] {
+            let p = write(&d, "b.asc", text);
+            let e = read(&p, ReadOptions::DEFAULT).unwrap_err().to_string();
+            assert!(e.contains("b.asc") && e.contains(want), "{e}");
+        }
+    }
+}

@@ -1,0 +1,442 @@
+//! An elevation model in memory: a grid of heights at cell centres, its
+//! georeferencing (north-up, no rotation), its nodata cells, and the metres
+//! per cell at each row.
+//!
+//! Heights are kept as `f32` offsets from one base height (`f64`), so a
+//! 20000 x 20000 raster takes 1.6 GB and heights keep a resolution of a
+//! few hundredths of a millimetre over a relief of hundreds of metres.
+//! A nodata cell is NaN inside and never takes part in a height: a vehicle
+//! over one has no ground.
+
+use crate::geodesy::metres_per_degree;
+
+/// Largest raster read by default, cells (500 M cells: 2 GB of heights;
+/// a 20000 x 20000 raster is 400 M).
+pub const MAX_CELLS: u64 = 500_000_000;
+/// Largest side of a raster, cells.
+pub const MAX_SIDE: u64 = 1_000_000;
+/// Bytes each cell takes in memory.
+pub const BYTES_PER_CELL: u64 = 4;
+
+/// The coordinate reference system, as far as tipover needs it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Crs {
+    /// Projected coordinates (easting, northing) in a linear unit.
+    Projected {
+        /// EPSG code of the projected CRS, when the file gives one.
+        epsg: Option<u32>,
+        /// Metres per unit of the coordinates (1 for metres).
+        unit_m: f64,
+    },
+    /// Geographic coordinates (longitude, latitude) in degrees.
+    Geographic {
+        /// EPSG code of the geographic CRS, when the file gives one.
+        epsg: Option<u32>,
+    },
+    /// No CRS given (an ESRI ASCII grid without a `.prj`): coordinates are
+    /// taken as metres.
+    UnknownMetres,
+}
+
+/// Where the raster lies: CRS coordinates of the centre of cell (0, 0) and
+/// the step per column and per row (a north-up raster has `dy` < 0).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Georef {
+    /// CRS x of the centre of cell (column 0, row 0).
+    pub x0: f64,
+    /// CRS y of that centre.
+    pub y0: f64,
+    /// CRS x step per column.
+    pub dx: f64,
+    /// CRS y step per row (negative when rows run south).
+    pub dy: f64,
+    /// The CRS.
+    pub crs: Crs,
+    /// The GeoTIFF keys of the source, to write back unchanged (the
+    /// GeoKeyDirectory, its double and ASCII parameters), when it had them.
+    pub geokeys: Option<GeoKeys>,
+}
+
+/// GeoTIFF keys as read: the three tags that carry them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GeoKeys {
+    /// GeoKeyDirectoryTag (34735).
+    pub directory: Vec<u16>,
+    /// GeoDoubleParamsTag (34736).
+    pub doubles: Vec<f64>,
+    /// GeoAsciiParamsTag (34737).
+    pub ascii: String,
+}
+
+/// Why a raster is not a usable elevation model.
+#[derive(Debug, thiserror::Error)]
+pub enum DemError {
+    /// The file could not be read.
+    #[error("{file}: cannot read it: {source}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The raster needs more memory than the limit.
+    #[error("{file}: the raster of {cols} x {rows} cells is too large for memory: it needs {needed_mb} MB as heights, more than the limit of {limit_mb} MB ({limit_cells} cells)")]
+    TooLarge {
+        /// The file.
+        file: String,
+        /// Columns.
+        cols: u64,
+        /// Rows.
+        rows: u64,
+        /// Memory the heights need, MB.
+        needed_mb: u64,
+        /// The limit, MB.
+        limit_mb: u64,
+        /// The limit, cells.
+        limit_cells: u64,
+    },
+    /// Fewer than 2 x 2 cells.
+    #[error("{file}: the raster has {cols} x {rows} cells; a DEM needs at least 2 x 2")]
+    TooSmall {
+        /// The file.
+        file: String,
+        /// Columns.
+        cols: u64,
+        /// Rows.
+        rows: u64,
+    },
+    /// The file's format is wrong or unsupported.
+    #[error("{file}: {problem}")]
+    Format {
+        /// The file.
+        file: String,
+        /// What is wrong and what would be right.
+        problem: String,
+    },
+}
+
+impl DemError {
+    /// A format problem in `file`.
+    pub fn format(file: &str, problem: impl Into<String>) -> Self {
+        DemError::Format {
+            file: file.to_string(),
+            problem: problem.into(),
+        }
+    }
+}
+
+/// Check a raster's size against the limits before any cell is read.
+pub fn check_size(file: &str, cols: u64, rows: u64, max_cells: u64) -> Result<(), DemError> {
+    if cols < 2 || rows < 2 {
+        return Err(DemError::TooSmall {
+            file: file.to_string(),
+            cols,
+            rows,
+        });
+    }
+    let cells = cols.saturating_mul(rows);
+    if cells > max_cells || cols > MAX_SIDE || rows > MAX_SIDE {
+        return Err(DemError::TooLarge {
+            file: file.to_string(),
+            cols,
+            rows,
+            needed_mb: cells.saturating_mul(BYTES_PER_CELL).div_ceil(1_000_000),
+            limit_mb: max_cells.saturating_mul(BYTES_PER_CELL) / 1_000_000,
+            limit_cells: max_cells,
+        });
+    }
+    Ok(())
+}
+
+/// An elevation model.
+#[derive(Clone, Debug)]
+pub struct Dem {
+    /// The file it came from (for messages).
+    pub source: String,
+    cols: usize,
+    rows: usize,
+    base_m: f64,
+    rel_m: Vec<f32>,
+    /// The georeferencing.
+    pub georef: Georef,
+    /// The nodata value as the file gives it.
+    pub nodata: Option<f64>,
+}
+
+/// Builds a [`Dem`] row by row or cell by cell, as a reader decodes it.
+#[derive(Debug)]
+pub struct DemBuilder {
+    cols: usize,
+    rows: usize,
+    base_m: Option<f64>,
+    rel_m: Vec<f32>,
+    z_unit_m: f64,
+}
+
+impl DemBuilder {
+    /// A builder for `cols` x `rows` cells (checked with [`check_size`]
+    /// first), all nodata; heights scaled by `z_unit_m` metres per unit.
+    pub fn new(cols: usize, rows: usize, z_unit_m: f64) -> Self {
+        Self {
+            cols,
+            rows,
+            base_m: None,
+            rel_m: vec![f32::NAN; cols * rows],
+            z_unit_m,
+        }
+    }
+
+    /// Set cell (col, row) to `value` in the file's unit; `None` or a value
+    /// that is not finite is nodata.
+    #[inline]
+    pub fn set(&mut self, col: usize, row: usize, value: Option<f64>) {
+        let Some(v) = value.filter(|v| v.is_finite()) else {
+            return;
+        };
+        let h = v * self.z_unit_m;
+        let base = *self.base_m.get_or_insert(h);
+        self.rel_m[row * self.cols + col] = (h - base) as f32;
+    }
+
+    /// The model, with its source, georeferencing and nodata value.
+    pub fn finish(
+        self,
+        source: &str,
+        georef: Georef,
+        nodata: Option<f64>,
+    ) -> Result<Dem, DemError> {
+        if self.base_m.is_none() {
+            return Err(DemError::format(
+                source,
+                "every cell is nodata: there is no ground to place a vehicle on",
+            ));
+        }
+        Ok(Dem {
+            source: source.to_string(),
+            cols: self.cols,
+            rows: self.rows,
+            base_m: self.base_m.unwrap_or(0.0),
+            rel_m: self.rel_m,
+            georef,
+            nodata,
+        })
+    }
+}
+
+/// Metres per CRS unit along x and y at a latitude (geographic) or
+/// everywhere (projected).
+fn metres_per_unit(crs: &Crs, lat_deg: f64) -> (f64, f64) {
+    match crs {
+        Crs::Projected { unit_m, .. } => (*unit_m, *unit_m),
+        Crs::UnknownMetres => (1.0, 1.0),
+        Crs::Geographic { .. } => metres_per_degree(lat_deg),
+    }
+}
+
+impl Dem {
+    /// A model from heights in metres (row-major, row 0 first; NaN nodata).
+    pub fn from_heights(
+        source: &str,
+        cols: usize,
+        rows: usize,
+        heights_m: &[f64],
+        georef: Georef,
+    ) -> Result<Dem, DemError> {
+        check_size(source, cols as u64, rows as u64, MAX_CELLS)?;
+        if heights_m.len() != cols * rows {
+            return Err(DemError::format(
+                source,
+                format!("{} heights for {cols} x {rows} cells", heights_m.len()),
+            ));
+        }
+        let mut b = DemBuilder::new(cols, rows, 1.0);
+        for (k, h) in heights_m.iter().enumerate() {
+            b.set(k % cols, k / cols, Some(*h));
+        }
+        b.finish(source, georef, None)
+    }
+
+    /// Columns.
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// Rows.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Height of cell (col, row) in metres, `None` for nodata or outside.
+    #[inline]
+    pub fn height_m(&self, col: usize, row: usize) -> Option<f64> {
+        if col >= self.cols || row >= self.rows {
+            return None;
+        }
+        let r = self.rel_m[row * self.cols + col];
+        r.is_finite().then(|| self.base_m + r as f64)
+    }
+
+    /// Bilinear height between cell centres at fractional (col, row), with
+    /// its derivatives per column and per row, m; `None` where a corner is
+    /// nodata or the point is outside the centres' extent.
+    #[inline]
+    pub fn bilinear(&self, col: f64, row: f64) -> Option<(f64, f64, f64)> {
+        let (mx, my) = ((self.cols - 1) as f64, (self.rows - 1) as f64);
+        if !(col >= 0.0 && row >= 0.0 && col <= mx && row <= my) {
+            return None;
+        }
+        let i = (col.floor() as usize).min(self.cols - 2);
+        let j = (row.floor() as usize).min(self.rows - 2);
+        let (fx, fy) = (col - i as f64, row - j as f64);
+        let at = |i: usize, j: usize| self.rel_m[j * self.cols + i] as f64;
+        let (h00, h10, h01, h11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
+        if !(h00.is_finite() && h10.is_finite() && h01.is_finite() && h11.is_finite()) {
+            return None;
+        }
+        let h = h00 * (1.0 - fx) * (1.0 - fy)
+            + h10 * fx * (1.0 - fy)
+            + h01 * (1.0 - fx) * fy
+            + h11 * fx * fy;
+        let dc = (h10 - h00) * (1.0 - fy) + (h11 - h01) * fy;
+        let dr = (h01 - h00) * (1.0 - fx) + (h11 - h10) * fx;
+        Some((self.base_m + h, dc, dr))
+    }
+
+    /// CRS coordinates of fractional cell (col, row) (cell centres at whole numbers).
+    pub fn grid_to_crs(&self, col: f64, row: f64) -> (f64, f64) {
+        let g = &self.georef;
+        (g.x0 + col * g.dx, g.y0 + row * g.dy)
+    }
+
+    /// Fractional cell of CRS coordinates (x, y).
+    pub fn crs_to_grid(&self, x: f64, y: f64) -> (f64, f64) {
+        let g = &self.georef;
+        ((x - g.x0) / g.dx, (y - g.y0) / g.dy)
+    }
+
+    /// Metres per column (east) and per row (north; negative where rows
+    /// run south) at fractional row `row`: for a geographic raster at that
+    /// row's latitude on the WGS84 ellipsoid.
+    pub fn metres_per_cell(&self, row: f64) -> (f64, f64) {
+        let (_, lat) = self.grid_to_crs(0.0, row);
+        let (ex, ey) = metres_per_unit(&self.georef.crs, lat);
+        (self.georef.dx * ex, self.georef.dy * ey)
+    }
+
+    /// True when coordinates are in degrees (cell sizes converted to metres).
+    pub fn is_geographic(&self) -> bool {
+        matches!(self.georef.crs, Crs::Geographic { .. })
+    }
+
+    /// How cell sizes were turned into metres, for the output.
+    pub fn scale_note(&self) -> String {
+        match &self.georef.crs {
+            Crs::Projected { epsg, unit_m } => format!(
+                "projected CRS {}: coordinates in {}, cell {} x {} m",
+                epsg.map_or("(no EPSG code)".to_string(), |e| format!("EPSG:{e}")),
+                if *unit_m == 1.0 {
+                    "metres".to_string()
+                } else {
+                    format!("units of {unit_m} m")
+                },
+                shown(self.georef.dx.abs() * unit_m),
+                shown(self.georef.dy.abs() * unit_m),
+            ),
+            Crs::UnknownMetres => format!(
+                "no CRS given: coordinates taken as metres, cell {} x {} m",
+                shown(self.georef.dx.abs()),
+                shown(self.georef.dy.abs())
+            ),
+            Crs::Geographic { epsg } => {
+                let (mid_x, mid_y) = self.metres_per_cell((self.rows / 2) as f64);
+                format!(
+                    "geographic CRS {}: coordinates in degrees; cell sizes converted to metres at each row's latitude on the WGS84 ellipsoid ({} x {} m at the middle row)",
+                    epsg.map_or("(no EPSG code)".to_string(), |e| format!("EPSG:{e}")),
+                    shown(mid_x.abs()),
+                    shown(mid_y.abs()),
+                )
+            }
+        }
+    }
+
+    /// Lowest and highest height, m (over cells with data).
+    pub fn height_range_m(&self) -> (f64, f64) {
+        let (lo, hi) = self
+            .rel_m
+            .iter()
+            .filter(|h| h.is_finite())
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| {
+                (a.min(h), b.max(h))
+            });
+        (self.base_m + lo as f64, self.base_m + hi as f64)
+    }
+
+    /// Number of nodata cells.
+    pub fn nodata_cells(&self) -> usize {
+        self.rel_m.iter().filter(|h| !h.is_finite()).count()
+    }
+}
+
+/// A number with at most four decimals, trailing zeros dropped.
+fn shown(x: f64) -> String {
+    let s = format!("{x:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn georef(crs: Crs) -> Georef {
+        Georef {
+            x0: 500.0,
+            y0: 1000.0,
+            dx: 2.0,
+            dy: -2.0,
+            crs,
+            geokeys: None,
+        }
+    }
+
+    #[test]
+    fn nodata_is_never_a_height_and_blocks_the_bilinear() {
+        let h = [1.0, 2.0, f64::NAN, 3.0, 4.0, 5.0];
+        let d = Dem::from_heights("t", 3, 2, &h, georef(Crs::UnknownMetres)).unwrap();
+        assert_eq!(d.height_m(2, 0), None);
+        assert_eq!(d.height_m(1, 1), Some(4.0));
+        assert!(d.bilinear(1.5, 0.5).is_none());
+        let (z, dc, dr) = d.bilinear(0.5, 0.5).unwrap();
+        assert!((z - 2.5).abs() < 1e-12 && (dc - 1.0).abs() < 1e-12 && (dr - 2.0).abs() < 1e-12);
+        assert_eq!(d.nodata_cells(), 1);
+    }
+
+    #[test]
+    fn size_limits_name_the_memory_needed() {
+        let e = check_size("big.tif", 20_000, 30_000, MAX_CELLS)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("big.tif") && e.contains("2400 MB") && e.contains("20000 x 30000"),
+            "{e}"
+        );
+        assert!(check_size("s.tif", 1, 5, MAX_CELLS).is_err());
+    }
+
+    #[test]
+    fn geographic_cells_are_metres_at_their_row() {
+        let g = Georef {
+            x0: 10.0,
+            y0: 46.0,
+            dx: 0.001,
+            dy: -0.001,
+            crs: Crs::Geographic { epsg: Some(4326) },
+            geokeys: None,
+        };
+        let d = Dem::from_heights("g", 2, 2, &[0.0; 4], g).unwrap();
+        let (ex, ny) = d.metres_per_cell(0.0);
+        let (lon, lat) = metres_per_degree(46.0);
+        assert!((ex - 0.001 * lon).abs() < 1e-9 && (ny + 0.001 * lat).abs() < 1e-9);
+        assert!(d.scale_note().contains("WGS84"));
+    }
+}
