@@ -222,18 +222,19 @@ pub fn read(path: &Path, options: ReadOptions) -> Result<Dem, DemError> {
             ))
         }
     };
-    let z_unit_m =
-        match key(VERTICAL_UNITS) {
-            None | Some(UNIT_METRE) | Some(USER_DEFINED) => 1.0,
-            Some(UNIT_FOOT) => 0.3048,
-            Some(UNIT_US_SURVEY_FOOT) => 1200.0 / 3937.0,
-            Some(u) => return Err(DemError::format(
+    let z_unit_m = match key(VERTICAL_UNITS) {
+        None | Some(UNIT_METRE) | Some(USER_DEFINED) => 1.0,
+        Some(UNIT_FOOT) => 0.3048,
+        Some(UNIT_US_SURVEY_FOOT) => 1200.0 / 3937.0,
+        Some(u) => {
+            return Err(DemError::format(
                 &name,
                 format!(
                     "unsupported vertical unit EPSG:{u}; supported: metre, foot, US survey foot"
                 ),
-            )),
-        };
+            ))
+        }
+    };
     // Corner or centre of cell (0, 0) and the steps.
     let (x, y, dx, dy) = match (scale, tie, transform) {
         (Some(s), Some(t), _) if s.len() >= 2 && t.len() >= 6 => {

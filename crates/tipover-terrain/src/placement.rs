@@ -13,7 +13,7 @@
 //! (centripetal and along the path), which turns the effective gravity.
 
 use glam::{DMat3, DVec2, DVec3};
-use tipover::ground::Flat;
+use tipover::ground::{Flat, Ground};
 use tipover::measures::evaluator::{Evaluator, EvaluatorError};
 use tipover::measures::loads::WheelLoads;
 use tipover::measures::modes::modes;
@@ -28,11 +28,16 @@ use crate::dem::Dem;
 pub use crate::surface::PLANAR_TOL_M;
 use crate::surface::{fit_plane, FittedPlane, LocalFrame, LocalGround, Site};
 
+/// The gap under the highest contact end when the vehicle is lowered onto
+/// the terrain, m (a micrometre: about where a rigid contact's spring takes
+/// hold).
+const LOWERING_GAP_M: f64 = 1e-6;
+
 /// A vehicle ready to be placed on terrain many times.
 #[derive(Clone, Debug)]
 pub struct TerrainVehicle {
     evaluator: Evaluator,
-    /// The equilibrium on level ground, where each placement starts.
+    /// The equilibrium on level ground, where a placement on a plane starts.
     level: State,
     /// The tyres' contact ends with the vehicle straight, rear body frame, m.
     footprint: [DVec2; 8],
@@ -230,8 +235,23 @@ pub fn place(
         return Err(PlaceError::HeldByFriction);
     }
     let ground = LocalGround::new(dem, site, frame);
-    let solve = || {
+    let solve = || -> Result<_, PlaceError> {
+        // Where the terrain under the tyres is a plane the vehicle starts
+        // from its level equilibrium in the plane's frame, as the core's
+        // evaluator and `tilt` do (the tilt raised from level). Elsewhere it
+        // is lowered onto the terrain: level in the frame, its lowest contact
+        // end just above the highest ground under an end, each tyre anchored
+        // where it touches (starting with ends in the ground would anchor
+        // them there and lock the tangential springs against the normal ones).
         let mut s = tv.level;
+        if plane.residual_m > PLANAR_TOL_M {
+            let mut top = f64::NEG_INFINITY;
+            for q in &tv.footprint {
+                top = top.max(ground.height_m(*q).ok_or(PlaceError::NoGround)?);
+            }
+            s = State::REFERENCE;
+            s.config.position_m.z = top + LOWERING_GAP_M;
+        }
         Solver::new(model, &ground)
             .solve(&mut s, g)
             .map_err(|e| match e {

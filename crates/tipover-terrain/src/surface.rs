@@ -65,12 +65,13 @@ impl Site {
 }
 
 /// Largest distance of the terrain from the fitted plane at the contact
-/// ends below which the ground under the tyres is a plane, m: 0.1 mm. A
-/// rigid vehicle on four points off a plane by this much rests on three of
-/// them, tilted by less than 0.01 degree from the plane's answer; DEMs are
-/// good to centimetres at best, and heights stored as f32 round by about a
-/// micrometre.
-pub const PLANAR_TOL_M: f64 = 1e-4;
+/// ends below which the ground under the tyres is a plane, m: 10 um, a few
+/// times the deflection of the core's rigid contacts (a millionth of the
+/// vehicle's size) and above the rounding of heights stored as f32 over a
+/// relief of tens of metres. It must be that small: a rigid contact
+/// segment on a crease of any depth rests on one end, which moves a
+/// tipping line by half a tyre width.
+pub const PLANAR_TOL_M: f64 = 1e-5;
 
 /// The plane fitted under the contact ends.
 #[derive(Clone, Copy, Debug, PartialEq)]

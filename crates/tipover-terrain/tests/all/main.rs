@@ -1,0 +1,7 @@
+//! Integration tests of tipover-terrain (one binary).
+
+mod common;
+mod gdal;
+mod paths;
+mod placement;
+mod riskmap;
