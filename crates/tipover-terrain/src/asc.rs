@@ -161,6 +161,8 @@ pub fn read(path: &Path, options: ReadOptions) -> Result<Dem, DemError> {
                 format!("line {}: value {s:?} is not a number", t.line),
             )
         })?;
+        // The nodata value is a marker: equal as written, not nearly.
+        #[allow(clippy::float_cmp)]
         let is_nodata = nodata.is_some_and(|n| v == n) || !v.is_finite();
         b.set(k % cols, k / cols, (!is_nodata).then_some(v));
         if k + 1 < cols * rows {

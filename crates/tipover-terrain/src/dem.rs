@@ -273,7 +273,7 @@ impl Dem {
             return None;
         }
         let r = self.rel_m[row * self.cols + col];
-        r.is_finite().then(|| self.base_m + r as f64)
+        r.is_finite().then_some(self.base_m + r as f64)
     }
 
     /// Bilinear height between cell centres at fractional (col, row), with
@@ -334,7 +334,7 @@ impl Dem {
             Crs::Projected { epsg, unit_m } => format!(
                 "projected CRS {}: coordinates in {}, cell {} x {} m",
                 epsg.map_or("(no EPSG code)".to_string(), |e| format!("EPSG:{e}")),
-                if *unit_m == 1.0 {
+                if (*unit_m - 1.0).abs() < 1e-12 {
                     "metres".to_string()
                 } else {
                     format!("units of {unit_m} m")

@@ -320,6 +320,8 @@ pub fn read(path: &Path, options: ReadOptions) -> Result<Dem, DemError> {
     let (cw, ch) = d.chunk_dimensions();
     let (cw, ch) = (cw as usize, ch as usize);
     let across = w.div_ceil(cw.max(1)).max(1);
+    // The nodata value is a marker: equal as stored, not nearly.
+    #[allow(clippy::float_cmp)]
     let is_nodata = |v: f64| match nodata {
         Some(n) if n.is_nan() => v.is_nan(),
         Some(n) => v == n,

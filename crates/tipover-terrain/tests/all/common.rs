@@ -50,3 +50,15 @@ pub fn tmp(tag: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// A test vehicle with equal tracks: 1.0 m between contact centres, tyres
+/// 0.2 m wide, centre of gravity 0.8 m high at mid-wheelbase.
+pub fn equal_tracks() -> (tipover::vehicle::Vehicle, tipover::mechanics::ContactSpec) {
+    let f = parse_vehicle(
+        "kind = \"conventional\"\nname = \"equal tracks\"\nmass_kg = 1000\nwheelbase_m = 1.2\nmax_steer_deg = 40\n\
+         [cg]\nforward_m = 0.6\nleft_m = 0.0\nheight_m = 0.8\n\
+         [front_axle]\ntrack_m = 1.0\ntyre_width_m = 0.2\n[rear_axle]\ntrack_m = 1.0\ntyre_width_m = 0.2\n",
+    )
+    .unwrap();
+    (f.vehicle, f.contacts)
+}

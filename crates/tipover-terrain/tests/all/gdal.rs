@@ -401,3 +401,44 @@ fn bad_gdal_rasters_are_clear_errors() {
         assert!(e.contains(name), "{e}");
     }
 }
+
+#[test]
+fn utm_projection_agrees_with_gdaltransform() {
+    if !have_gdal() {
+        return;
+    }
+    use std::io::Write;
+    for (lon, lat, epsg) in [
+        (11.3, 46.5, 32632u32),
+        (9.0, 45.0, 32632),
+        (-70.6, -33.4, 32719),
+        (14.99, 60.0, 32633),
+    ] {
+        let mut child = Command::new("gdaltransform")
+            .args([
+                "-s_srs",
+                "EPSG:4326",
+                "-t_srs",
+                &format!("EPSG:{epsg}"),
+                "-output_xy",
+            ])
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // gdaltransform reads x y: longitude first.
+        writeln!(child.stdin.take().unwrap(), "{lon} {lat}").unwrap();
+        let out = child.wait_with_output().unwrap();
+        let text = String::from_utf8(out.stdout).unwrap();
+        let v: Vec<f64> = text
+            .split_whitespace()
+            .map(|s| s.parse().unwrap())
+            .collect();
+        let (e, n) = tipover_terrain::path::utm(lon, lat, epsg % 100, epsg < 32700);
+        // Krueger's series to n^3 is good to well under a millimetre.
+        assert!(
+            (e - v[0]).abs() < 1e-3 && (n - v[1]).abs() < 1e-3,
+            "{lon} {lat}: {e} {n} against {text}"
+        );
+    }
+}

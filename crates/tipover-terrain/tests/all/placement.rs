@@ -2,12 +2,11 @@
 //! plane, and analytic answers.
 
 use glam::DVec3;
-use tipover::file::parse_vehicle;
 use tipover::measures::evaluator::Evaluator;
 use tipover::scenarios::tilt::{tilt, tilted_gravity};
 use tipover_terrain::placement::{place, Method, PlaceError, Placement, TerrainVehicle};
 
-use crate::common::{dem_of, plane, vehicle};
+use crate::common::{dem_of, equal_tracks, plane, vehicle};
 
 /// Heights are stored as f32 offsets: on the test planes (relief under
 /// 10 m) they round by about 1e-6 m, which tilts a plane fitted over a
@@ -163,18 +162,6 @@ fn the_core_on_a_plane_dem_agrees_with_the_core_under_tilted_gravity() {
         let total: f64 = loads.normal_n.iter().sum();
         assert!((total - w * slope.cos()).abs() < 1e-3 * w);
     }
-}
-
-/// A test vehicle with equal tracks: 1.0 m between contact centres, tyres
-/// 0.2 m wide, centre of gravity 0.8 m high at mid-wheelbase.
-fn equal_tracks() -> (tipover::vehicle::Vehicle, tipover::mechanics::ContactSpec) {
-    let f = parse_vehicle(
-        "kind = \"conventional\"\nname = \"equal tracks\"\nmass_kg = 1000\nwheelbase_m = 1.2\nmax_steer_deg = 40\n\
-         [cg]\nforward_m = 0.6\nleft_m = 0.0\nheight_m = 0.8\n\
-         [front_axle]\ntrack_m = 1.0\ntyre_width_m = 0.2\n[rear_axle]\ntrack_m = 1.0\ntyre_width_m = 0.2\n",
-    )
-    .unwrap();
-    (f.vehicle, f.contacts)
 }
 
 /// The vehicle heading east straddling the crest of a roof z = -s |n - n0|,

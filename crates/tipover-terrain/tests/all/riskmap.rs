@@ -133,7 +133,7 @@ fn bands_of_rows_cover_the_raster_once() {
     let (v, c) = vehicle("mazzetto2013-conventional.toml");
     let tv = TerrainVehicle::new(&v, &c).unwrap();
     let dem = dem_of(9, 7, 1.0, |e, n| 0.1 * e + 0.05 * n);
-    let mut seen = vec![0u8; 63];
+    let mut seen = [0u8; 63];
     let mut last = 0;
     run(
         &dem,
