@@ -30,9 +30,11 @@ enum Command {
     ImuSim(commands::imu_sim::Args),
     Monitor(commands::monitor::Args),
     Paper(commands::paper::Args),
+    Path(commands::path::Args),
     Platform(commands::platform::Args),
     Plot(commands::plot::Args),
     Report(commands::report::Args),
+    Riskmap(commands::riskmap::Args),
     Tilt(commands::tilt::Args),
 }
 
@@ -45,6 +47,12 @@ fn main() -> ExitCode {
         Command::Paper(a) => commands::paper::run(a),
         Command::Plot(a) => commands::plot::run(a),
         Command::Report(a) => commands::report::run(a),
+        Command::Riskmap(a) => commands::riskmap::run(a),
+        Command::Path(a) => match commands::path::run(a) {
+            Ok(true) => return ExitCode::from(1),
+            Ok(false) => Ok(()),
+            Err(e) => Err(e),
+        },
         Command::Tilt(a) => commands::tilt::run(a),
         Command::Platform(a) => commands::platform::run(a),
     };

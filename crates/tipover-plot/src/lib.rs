@@ -37,6 +37,8 @@ mod heatmap;
 mod key;
 mod platform;
 mod polar;
+mod profile;
+mod riskmap;
 mod top_view;
 
 pub use colour::si_colour;
@@ -45,6 +47,8 @@ pub use curves::{PhiCurves, PublishedPoint};
 pub use heatmap::{CircleGrid, Heatmap, CONTOUR_LEVELS};
 pub use platform::PlatformLoads;
 pub use polar::{MapSeries, StabilityMap};
+pub use profile::PathProfile;
+pub use riskmap::{margin_colour, RiskCell, RiskMapPicture, MAX_PICTURE_CELLS};
 pub use top_view::{TopView, TopViewPosition};
 
 use plotters::coord::Shift;
