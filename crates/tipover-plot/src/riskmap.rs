@@ -16,7 +16,8 @@ pub enum RiskCell {
     Margin(f32, f32),
     /// The vehicle cannot stand (tips or rolls away at some heading).
     CannotStand,
-    /// No friction-free answer (a free joint held by friction).
+    /// No friction-free answer (a free joint held by friction), or no
+    /// answer from the core.
     HeldByFriction,
     /// No data, or the vehicle's footprint leaves the data, with the hillshade where known.
     NoData(f32),
@@ -188,7 +189,7 @@ impl Figure for RiskMapPicture {
         // Colour bar and legend.
         let (kw, _) = key_area.dim_in_pixel();
         let bar_x = 20;
-        let (bar_top, bar_h) = (50i32, (h as i32 - 330).clamp(120, 360));
+        let (bar_top, bar_h) = (76i32, (h as i32 - 360).clamp(120, 360));
         key_area
             .draw(&Text::new(
                 "smallest tilt margin",
@@ -231,7 +232,7 @@ impl Figure for RiskMapPicture {
             ),
             (
                 Symbol::Swatch(HELD),
-                "held by friction: no friction-free answer".to_string(),
+                "no answer: held by friction, or no tipping mode from the core".to_string(),
             ),
             (
                 Symbol::Swatch(RGBColor(225, 225, 225)),

@@ -431,7 +431,9 @@ impl Sample {
     pub fn severity(&self) -> f64 {
         match &self.result {
             Ok(s) => s.si_min(),
-            Err(PlaceError::NoGround) | Err(PlaceError::HeldByFriction) => f64::INFINITY,
+            Err(PlaceError::NoGround)
+            | Err(PlaceError::HeldByFriction)
+            | Err(PlaceError::NoMode(_)) => f64::INFINITY,
             Err(_) => f64::NEG_INFINITY,
         }
     }

@@ -85,6 +85,9 @@ pub enum CellStatus {
     NoData = 2,
     /// A free joint held by friction alone: no friction-free answer.
     HeldByFriction = 3,
+    /// The core found an equilibrium but no tipping mode of some class
+    /// (seen with rigid contacts and a joint on uneven ground): no answer.
+    NoAnswer = 4,
 }
 
 /// One cell of the map.
@@ -162,6 +165,7 @@ pub fn evaluate_cell(
                 Err(PlaceError::HeldByFriction) => {
                     return CellRisk::only(CellStatus::HeldByFriction)
                 }
+                Err(PlaceError::NoMode(_)) => return CellRisk::only(CellStatus::NoAnswer),
                 Err(_) => return CellRisk::only(CellStatus::CannotStand),
             }
         }

@@ -399,6 +399,17 @@ pub fn run(args: &Args) -> Result<bool> {
         }
     }
     out.flush()?;
+    let unanswered = res
+        .samples
+        .iter()
+        .filter(|s| matches!(s.result, Err(PlaceError::NoMode(_))))
+        .count();
+    if unanswered > 0 {
+        eprintln!(
+            "warning: {unanswered} of {} points have no answer from the statics core (an equilibrium without a tipping mode; seen with rigid contacts and a joint on uneven ground: give the tyres a stiffness, tyre_stiffness_n_m)",
+            res.samples.len()
+        );
+    }
     if args.format != Format::Text {
         for iv in &res.intervals {
             eprintln!(

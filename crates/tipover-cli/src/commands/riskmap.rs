@@ -32,8 +32,10 @@ use crate::progress::Progress;
 /// stands at every heading, 1 cannot stand: tips or rolls away at some
 /// heading, or a negative margin; 2 no data under the vehicle at some
 /// heading or off the raster; 3 held by friction: no friction-free
-/// answer). Bands 1-3 are nodata (-9999) where the status is 2 or 3, and
-/// where the core finds no equilibrium.
+/// answer; 4 no answer from the core: an equilibrium without a tipping
+/// mode of some class, seen with rigid contacts and a joint on uneven
+/// ground, where tyre springs give answers). Bands 1-3 are nodata (-9999)
+/// where the status is 2, 3 or 4, and where the core finds no equilibrium.
 ///
 /// Memory: the DEM (4 bytes a cell), one band of 64 rows of results (16
 /// bytes a cell) and the picture (at most 2000 x 2000 cells, each the
@@ -110,7 +112,7 @@ impl Preview {
             let cell = match c.status {
                 CellStatus::Stands => RiskCell::Margin(c.margin_rad.to_degrees(), shade),
                 CellStatus::CannotStand => RiskCell::CannotStand,
-                CellStatus::HeldByFriction => RiskCell::HeldByFriction,
+                CellStatus::HeldByFriction | CellStatus::NoAnswer => RiskCell::HeldByFriction,
                 CellStatus::NoData => RiskCell::NoData(shade),
             };
             let slot = &mut self.cells[(row / self.step) * self.cols + col / self.step];
@@ -138,7 +140,7 @@ impl Preview {
 /// Counts of the statuses and the lowest margin.
 #[derive(Debug, Default)]
 pub struct Summary {
-    pub counts: [u64; 4],
+    pub counts: [u64; 5],
     pub lowest: Option<(f32, usize, usize, f32)>,
 }
 
@@ -276,8 +278,8 @@ pub fn run(args: &Args) -> Result<()> {
         dem.scale_note()
     );
     println!(
-        "cells: {} stand at every heading, {} cannot stand, {} no data under the vehicle, {} held by friction",
-        summary.counts[0], summary.counts[1], summary.counts[2], summary.counts[3]
+        "cells: {} stand at every heading, {} cannot stand, {} no data under the vehicle, {} held by friction, {} no answer from the core (no tipping mode)",
+        summary.counts[0], summary.counts[1], summary.counts[2], summary.counts[3], summary.counts[4]
     );
     if let Some((m, c, r, yaw)) = summary.lowest {
         let (x, y) = dem.grid_to_crs(c as f64, r as f64);

@@ -1,0 +1,142 @@
+//! Terrain: one risk-map cell (24 headings) of the shipped conventional
+//! tractor with its pivoting axle on a hilly DEM, on the statics core; the
+//! same for a rigid tractor where the closed forms apply (a plane DEM).
+//! Run: `cargo bench -p tipover-bench --bench terrain`. Per pose = the
+//! cell's time / 24.
+
+use divan::black_box;
+use tipover::mechanics::ContactSpec;
+use tipover_terrain::dem::{Crs, Dem, Georef};
+use tipover_terrain::placement::{place, Placement, TerrainVehicle};
+use tipover_terrain::riskmap::{evaluate_cell, RiskOptions};
+
+fn main() {
+    divan::main();
+}
+
+/// A 40 x 40 DEM of 1 m cells: a 15 % slope with a wave on it.
+fn hills(wave_m: f64) -> Dem {
+    let n = 40;
+    let h: Vec<f64> = (0..n * n)
+        .map(|k| {
+            let (c, r) = ((k % n) as f64, (k / n) as f64);
+            0.15 * r + wave_m * (0.4 * c).sin() * (0.3 * r).cos()
+        })
+        .collect();
+    let g = Georef {
+        x0: 0.0,
+        y0: 0.0,
+        dx: 1.0,
+        dy: -1.0,
+        crs: Crs::Projected {
+            epsg: Some(32632),
+            unit_m: 1.0,
+        },
+        geokeys: None,
+    };
+    Dem::from_heights("bench", n, n, &h, g).unwrap()
+}
+
+/// Amplitude of the wave on the slope, m: gentle field undulation.
+const WAVE_M: f64 = 0.05;
+
+const OPTIONS: RiskOptions = RiskOptions {
+    headings: 24,
+    speed_m_s: 0.0,
+    turn_radius_m: None,
+};
+
+fn cells() -> impl Iterator<Item = (usize, usize)> + Clone {
+    (0..6).map(|k| (12 + 3 * k, 15 + 2 * k))
+}
+
+/// The benchmark measures cells where the vehicle stands at every heading
+/// (a cell that tips at its first heading returns at once and would flatter
+/// the figure).
+fn check_stands(dem: &Dem, tv: &TerrainVehicle) {
+    for (c, r) in cells() {
+        let got = evaluate_cell(dem, tv, c, r, &OPTIONS);
+        assert_eq!(
+            got.status,
+            tipover_terrain::riskmap::CellStatus::Stands,
+            "cell ({c}, {r}): {got:?}"
+        );
+    }
+}
+
+/// One pose (equilibrium on the terrain and measures, no loads) of
+/// `vehicles/examples/conventional-pivot.toml` as the file has it (rigid
+/// contacts), on the wavy slope: the core solves, and with rigid contacts
+/// on uneven ground finds no front or rear tipping mode (`NoMode`, a known
+/// problem of the core); the cost is that of the solve and the modes all
+/// the same.
+#[divan::bench(sample_count = 50, sample_size = 1)]
+fn pose_pivot_rigid_contacts_on_waves(bencher: divan::Bencher) {
+    let v = tipover_bench::conventional_pivot();
+    let tv = TerrainVehicle::new(&v, &ContactSpec::defaults(&v)).unwrap();
+    let dem = hills(WAVE_M);
+    let mut k = 0usize;
+    bencher.bench_local(|| {
+        k += 1;
+        let p = Placement {
+            col: 12.0 + (k % 7) as f64,
+            row: 15.0 + (k % 5) as f64,
+            yaw_rad: (k % 24) as f64 * std::f64::consts::TAU / 24.0,
+            accel_m_s2: glam::DVec3::ZERO,
+        };
+        black_box(place(&dem, &tv, black_box(&p), false).is_ok())
+    });
+}
+
+/// The same file on a plane DEM (the core from the level equilibrium).
+#[divan::bench(sample_count = 50, sample_size = 1)]
+fn pose_pivot_rigid_contacts_on_a_plane(bencher: divan::Bencher) {
+    let v = tipover_bench::conventional_pivot();
+    let tv = TerrainVehicle::new(&v, &ContactSpec::defaults(&v)).unwrap();
+    let dem = hills(0.0);
+    let mut k = 0usize;
+    bencher.bench_local(|| {
+        k += 1;
+        let p = Placement {
+            col: 12.0 + (k % 7) as f64,
+            row: 15.0 + (k % 5) as f64,
+            yaw_rad: (k % 24) as f64 * std::f64::consts::TAU / 24.0,
+            accel_m_s2: glam::DVec3::ZERO,
+        };
+        black_box(place(&dem, &tv, black_box(&p), false).unwrap())
+    });
+}
+
+/// The benchmark's vehicle, `vehicles/examples/conventional-pivot.toml`,
+/// on tyre springs of 200 kN/m (with them it stands and has every mode on
+/// the waves): one risk-map cell, 24 poses, each iteration.
+#[divan::bench(sample_count = 20, sample_size = 1)]
+fn cell_24_headings_pivot_tyre_springs(bencher: divan::Bencher) {
+    let v = tipover_bench::conventional_pivot();
+    let c = ContactSpec {
+        stiffness_n_m: [Some(2e5); 4],
+        ..ContactSpec::defaults(&v)
+    };
+    let tv = TerrainVehicle::new(&v, &c).unwrap();
+    let dem = hills(WAVE_M);
+    check_stands(&dem, &tv);
+    let mut it = cells().cycle();
+    bencher.bench_local(|| {
+        let (c, r) = it.next().unwrap();
+        black_box(evaluate_cell(&dem, &tv, c, r, black_box(&OPTIONS)))
+    });
+}
+
+/// A rigid tractor on a plane DEM: the closed forms, no core solve.
+#[divan::bench]
+fn cell_24_headings_rigid_on_a_plane(bencher: divan::Bencher) {
+    let v = tipover_bench::conventional();
+    let tv = TerrainVehicle::new(&v, &ContactSpec::defaults(&v)).unwrap();
+    let dem = hills(0.0);
+    check_stands(&dem, &tv);
+    let mut it = cells().cycle();
+    bencher.bench_local(|| {
+        let (c, r) = it.next().unwrap();
+        black_box(evaluate_cell(&dem, &tv, c, r, black_box(&OPTIONS)))
+    });
+}
