@@ -145,7 +145,9 @@ pub struct Standing {
     pub roll_side: EdgeSide,
     /// The end the weakest longitudinal mode tips over.
     pub pitch_side: EdgeSide,
-    /// Wheel loads and LTR, when asked for.
+    /// Wheel loads and LTR, when asked for (none for a rigid vehicle on a
+    /// plane within about 1e-3 degree of a tipping line, where the core's
+    /// penalty contacts have no equilibrium).
     pub loads: Option<WheelLoads>,
     /// Closed form or the core.
     pub method: Method,
@@ -278,9 +280,11 @@ pub fn place(
         })?;
         // A rigid body on rigid contacts on a plane lies on it.
         let (roll_rad, pitch_rad) = attitude(DMat3::IDENTITY);
+        // The loads from the core; at a tipping line, where the core's
+        // penalty contacts lose the equilibrium a little before the closed
+        // form does, there are none.
         let loads = if with_loads {
-            let eq = solve()?;
-            Some(WheelLoads::of(model, &eq, g))
+            solve().ok().map(|eq| WheelLoads::of(model, &eq, g))
         } else {
             None
         };
