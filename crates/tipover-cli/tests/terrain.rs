@@ -361,3 +361,61 @@ fn riskmap_writes_a_geotiff_and_a_picture() {
         ["min_margin_deg", "bearing_deg", "min_si_pct", "status"]
     );
 }
+
+#[test]
+fn report_adds_the_risk_map_and_the_path_profile() {
+    let d = tmp("report");
+    let dem = plane_asc(&d, "r.asc", 8.0);
+    let path = d.join("r.csv");
+    std::fs::write(&path, "x,y\n1005,2010\n1008,2010\n1011,2010\n").unwrap();
+    let out = d.join("r.html");
+    let o = tipover(&[
+        "report",
+        "--vehicle",
+        "vehicles/mazzetto2013-conventional.toml",
+        "--dem",
+        dem.to_str().unwrap(),
+        "--path",
+        path.to_str().unwrap(),
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let html = std::fs::read_to_string(&out).unwrap();
+    let opts = roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    let doc = roxmltree::Document::parse_with_options(&html, opts).unwrap();
+    let section = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("terrain"))
+        .expect("a terrain section");
+    let img = section
+        .descendants()
+        .find(|n| n.has_tag_name("img"))
+        .unwrap();
+    assert!(img
+        .attribute("src")
+        .unwrap()
+        .starts_with("data:image/png;base64,iVBORw0KGgo"));
+    assert!(section.descendants().any(|n| n.tag_name().name() == "svg"));
+    let note = section
+        .descendants()
+        .find(|n| n.has_tag_name("p"))
+        .unwrap()
+        .text()
+        .unwrap();
+    assert!(note.contains("41 x 41 cells"), "{note}");
+    // --path without --dem is refused by the argument parser.
+    let o = tipover(&[
+        "report",
+        "--vehicle",
+        "vehicles/mazzetto2013-conventional.toml",
+        "--path",
+        "x.csv",
+        "--output",
+        "y.html",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

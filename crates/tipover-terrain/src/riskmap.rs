@@ -212,3 +212,21 @@ pub fn run<E>(
     }
     Ok(())
 }
+
+/// The map at every `stride`-th cell of every `stride`-th row (a coarse
+/// view of a large DEM, each cell computed exactly as [`run`] does):
+/// (columns, rows, cells row-major).
+pub fn sample(
+    dem: &Dem,
+    tv: &TerrainVehicle,
+    options: &RiskOptions,
+    stride: usize,
+) -> (usize, usize, Vec<CellRisk>) {
+    let stride = stride.max(1);
+    let (cols, rows) = (dem.cols().div_ceil(stride), dem.rows().div_ceil(stride));
+    let cells = (0..cols * rows)
+        .into_par_iter()
+        .map(|k| evaluate_cell(dem, tv, (k % cols) * stride, (k / cols) * stride, options))
+        .collect();
+    (cols, rows, cells)
+}

@@ -45,7 +45,21 @@ pub struct Args {
     /// The HTML file to write.
     #[arg(long)]
     output: PathBuf,
+    /// An elevation model (GeoTIFF or .asc): adds the first vehicle's risk
+    /// map over it (at most 120 x 120 cells computed, every k-th cell of a
+    /// larger DEM, 12 headings; `tipover riskmap` makes the full one).
+    #[arg(long)]
+    dem: Option<PathBuf>,
+    /// A path across --dem (CSV or GPX, see `tipover path`): adds its
+    /// profile and danger intervals.
+    #[arg(long, requires = "dem")]
+    path: Option<PathBuf>,
 }
+
+/// Most cells a side of the report's risk map.
+const REPORT_MAP_CELLS: usize = 120;
+/// Headings of the report's risk map.
+const REPORT_HEADINGS: usize = 12;
 
 /// Slopes of the circle curves and of the minima table, degrees.
 const CURVE_SLOPES_DEG: [f64; 5] = [0.0, 10.0, 20.0, 30.0, 40.0];
@@ -111,7 +125,11 @@ pub fn run(args: &Args) -> Result<()> {
     }
     progress.finish();
     let map = StabilityMap::new("Stability map: static overturn angle by heading", series)?;
-    let html = page(&assessed, &map, radius_m)?;
+    let mut html = page(&assessed, &map, radius_m)?;
+    if let Some(dem_path) = &args.dem {
+        let terrain = terrain_section(&args.vehicle, dem_path, args.path.as_deref())?;
+        html = html.replacen("</body>", &format!("{terrain}</body>"), 1);
+    }
     let mut out = crate::output::open(Some(&args.output))?;
     out.write_all(html.as_bytes())
         .and_then(|()| out.flush())
@@ -589,5 +607,135 @@ fn quantity_rows(h: &mut String, vs: &[Assessed], of: impl Fn(&Assessed) -> &Vec
             let _ = write!(h, "<td class=\"num\">{cell}</td>");
         }
         h.push_str("</tr>\n");
+    }
+}
+
+/// The terrain section: the risk map over the DEM and the path's profile.
+fn terrain_section(vehicle: &Path, dem_path: &Path, path: Option<&Path>) -> Result<String> {
+    use crate::commands::path as p;
+    use tipover_terrain::riskmap::{sample, CellStatus, RiskOptions};
+    let (file, tv) = p::load_vehicle(vehicle)?;
+    let dem = p::load_dem(dem_path)?;
+    let stride = dem.cols().max(dem.rows()).div_ceil(REPORT_MAP_CELLS).max(1);
+    let options = RiskOptions {
+        headings: REPORT_HEADINGS,
+        speed_m_s: 0.0,
+        turn_radius_m: None,
+    };
+    let (cols, rows, cells) = sample(&dem, &tv, &options, stride);
+    let picture_cells = cells
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            let shade = tipover_terrain::hillshade(&dem, (k % cols) * stride, (k / cols) * stride);
+            match c.status {
+                CellStatus::Stands => {
+                    tipover_plot::RiskCell::Margin(c.margin_rad.to_degrees(), shade)
+                }
+                CellStatus::CannotStand => tipover_plot::RiskCell::CannotStand,
+                CellStatus::HeldByFriction | CellStatus::NoAnswer => {
+                    tipover_plot::RiskCell::HeldByFriction
+                }
+                CellStatus::NoData => tipover_plot::RiskCell::NoData(shade),
+            }
+        })
+        .collect();
+    let (mx, _) = dem.metres_per_cell(dem.rows() as f64 / 2.0);
+    let picture = tipover_plot::RiskMapPicture::new(
+        format!(
+            "{}: smallest tilt margin over {REPORT_HEADINGS} headings",
+            file.name
+        ),
+        cols,
+        rows,
+        picture_cells,
+        mx.abs() * stride as f64,
+        30.0,
+    )?;
+    let png = tipover_plot::render_png(&picture, Size::MAP)?;
+    let count = |s: CellStatus| cells.iter().filter(|c| c.status == s).count();
+    let mut h = String::new();
+    let _ = write!(
+        h,
+        "<section id=\"terrain\">\n<h2>Terrain: risk map</h2>\n<p class=\"note\">{} ({} x {} cells; {}). Every {} cell(s) computed: {} x {} cells, {} headings each; {} stand at every heading, {} cannot stand, {} have no data under the vehicle, {} no answer. The full map: <code>tipover riskmap</code>.</p>\n<img class=\"figure\" alt=\"risk map\" src=\"data:image/png;base64,{}\"/>\n",
+        esc(&dem.source),
+        dem.cols(),
+        dem.rows(),
+        esc(&dem.scale_note()),
+        stride,
+        cols,
+        rows,
+        REPORT_HEADINGS,
+        count(CellStatus::Stands),
+        count(CellStatus::CannotStand),
+        count(CellStatus::NoData),
+        count(CellStatus::HeldByFriction) + count(CellStatus::NoAnswer),
+        base64(&png),
+    );
+    if let Some(path) = path {
+        let (_, res) = p::analysed(&dem, &tv, path, 0.0, 25.0, 5.0)?;
+        let fig = p::profile(
+            &format!("{} along {}", file.name, path.display()),
+            &res,
+            25.0,
+        )?;
+        let _ = write!(
+            h,
+            "<h2>Terrain: path {}</h2>\n<p class=\"note\">Danger: SI below 25 % or a tilt margin below 5 degrees, or no equilibrium; speed from the file (or none).</p>\n",
+            esc(&path.display().to_string())
+        );
+        h.push_str(&svg(&fig, Size::WIDE)?);
+        h.push_str("\n<table>\n<tr><th>danger from (m)</th><th>to (m)</th><th>worst at (m)</th><th>worst SI (%)</th></tr>\n");
+        for iv in &res.intervals {
+            let w = &res.samples[iv.worst];
+            let _ = writeln!(
+                h,
+                "<tr><td class=\"num\">{:.1}</td><td class=\"num\">{:.1}</td><td class=\"num\">{:.1}</td><td class=\"num\">{}</td></tr>",
+                iv.start_m,
+                iv.end_m,
+                w.distance_m,
+                w.result.as_ref().map_or("no equilibrium".to_string(), |s| format!("{:.1}", s.si_min())),
+            );
+        }
+        h.push_str("</table>\n");
+    }
+    h.push_str("</section>\n");
+    Ok(h)
+}
+
+/// Standard base64 (RFC 4648) for the page's inline PNG.
+fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for c in bytes.chunks(3) {
+        let n = (u32::from(c[0]) << 16)
+            | (u32::from(*c.get(1).unwrap_or(&0)) << 8)
+            | u32::from(*c.get(2).unwrap_or(&0));
+        for i in 0..4 {
+            if i <= c.len() {
+                out.push(A[(n >> (18 - 6 * i) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod terrain_tests {
+    #[test]
+    fn base64_of_rfc4648s_examples() {
+        for (i, o) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(super::base64(i.as_bytes()), o);
+        }
     }
 }
