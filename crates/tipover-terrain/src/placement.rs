@@ -183,7 +183,8 @@ pub enum PlaceError {
     /// The acceleration is not finite or the effective gravity does not press onto the ground.
     #[error("the effective gravity must be finite and press the vehicle onto the ground")]
     Gravity,
-    /// The core found no tipping mode of some class.
+    /// The core found no tipping mode of some class (or a measure that is
+    /// not a finite number: "finite").
     #[error("no {0} tipping mode")]
     NoMode(&'static str),
 }
@@ -201,7 +202,9 @@ pub fn frame_at(
     let (s, c) = p.yaw_rad.sin_cos();
     let rot = |q: DVec2| DVec2::new(c * q.x - s * q.y, s * q.x + c * q.y);
     let pts = tv.footprint.map(rot);
-    let plane = fit_plane(dem, &site, &pts).ok_or(PlaceError::NoGround)?;
+    let plane = fit_plane(dem, &site, &pts)
+        .filter(|p| p.height_m.is_finite() && p.gradient.is_finite() && p.residual_m.is_finite())
+        .ok_or(PlaceError::NoGround)?;
     let frame = LocalFrame::new(&plane, p.yaw_rad);
     Ok((site, plane, frame))
 }
@@ -210,6 +213,35 @@ pub fn frame_at(
 /// `with_loads` its wheel loads (for a rigid vehicle on a plane that is
 /// one more solve of the core).
 pub fn place(
+    dem: &Dem,
+    tv: &TerrainVehicle,
+    p: &Placement,
+    with_loads: bool,
+) -> Result<Standing, PlaceError> {
+    let s = place_unchecked(dem, tv, p, with_loads)?;
+    // Never a NaN out: a degenerate case is an error.
+    let numbers = [
+        s.slope_along_rad,
+        s.cross_slope_rad,
+        s.slope_rad,
+        s.roll_rad,
+        s.pitch_rad,
+        s.si_roll,
+        s.si_pitch,
+        s.roll_margin_rad,
+        s.pitch_margin_rad,
+    ];
+    let loads_ok = s
+        .loads
+        .is_none_or(|l| l.normal_n.iter().all(|x| x.is_finite()) && l.ltr.is_finite());
+    if numbers.iter().all(|x| x.is_finite()) && loads_ok {
+        Ok(s)
+    } else {
+        Err(PlaceError::NoMode("finite"))
+    }
+}
+
+fn place_unchecked(
     dem: &Dem,
     tv: &TerrainVehicle,
     p: &Placement,

@@ -442,3 +442,53 @@ fn utm_projection_agrees_with_gdaltransform() {
         );
     }
 }
+
+#[test]
+fn corrupted_geotiffs_are_errors_or_rasters_never_panics() {
+    if !have_gdal() {
+        return;
+    }
+    let d = tmp("gdal-corrupt");
+    let src = source(&d, 500_000.0, 5_100_000.0, 2.0);
+    for (name, opts) in [
+        (
+            "tiled.tif",
+            &[
+                "-co",
+                "TILED=YES",
+                "-co",
+                "BLOCKXSIZE=16",
+                "-co",
+                "BLOCKYSIZE=16",
+                "-co",
+                "COMPRESS=DEFLATE",
+            ][..],
+        ),
+        ("strips.tif", &["-co", "COMPRESS=LZW"][..]),
+    ] {
+        let good = d.join(name);
+        let mut args = vec!["-q", "-a_srs", "EPSG:32632"];
+        args.extend_from_slice(opts);
+        args.extend([src.to_str().unwrap(), good.to_str().unwrap()]);
+        run("gdal_translate", &args);
+        let bytes = std::fs::read(&good).unwrap();
+        // A fixed pseudo-random sequence (xorshift): bytes set to extreme
+        // values at many offsets, headers and data alike.
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let bad = d.join(format!("bad-{name}"));
+        for _ in 0..300 {
+            let mut b = bytes.clone();
+            for _ in 0..4 {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                let at = (x as usize) % b.len();
+                b[at] = [0x00, 0xFF, 0x7F, 0x80][(x >> 32) as usize % 4];
+            }
+            std::fs::write(&bad, &b).unwrap();
+            if let Err(e) = geotiff::read(&bad, ReadOptions::DEFAULT) {
+                assert!(e.to_string().contains("bad-"), "{e}");
+            }
+        }
+    }
+}
