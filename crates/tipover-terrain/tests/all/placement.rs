@@ -291,3 +291,67 @@ fn off_the_raster_or_over_nodata_there_is_no_ground() {
     );
     assert!(place(&holed, &tv, &at_centre(std::f64::consts::PI), false).is_ok());
 }
+
+#[test]
+fn on_a_geographic_dem_cell_sizes_become_metres_at_the_row() {
+    // A plane rising north by 20 % laid on a grid of 1e-5 degree at 46 N:
+    // heights from the metres north of the first row. Read in degrees
+    // as if metres, the slope would be wrong by a factor of 1e5; in metres
+    // the plane's slope and tilt's closed form come back.
+    use tipover_terrain::dem::{Crs, Dem, Georef};
+    let (lat0, step) = (46.0, 1e-5);
+    let (_, m_per_deg_lat) = tipover_terrain::geodesy::metres_per_degree(lat0);
+    let (cols, rows) = (61, 61);
+    let h: Vec<f64> = (0..cols * rows)
+        .map(|k| {
+            let r = (k / cols) as f64;
+            // Row r is r steps south of the first: the north coordinate in
+            // metres at that latitude (the metres per degree change by a
+            // part in 1e7 over the grid).
+            let lat = lat0 - r * step;
+            0.2 * (lat - lat0) * tipover_terrain::geodesy::metres_per_degree(lat).1
+        })
+        .collect();
+    let g = Georef {
+        x0: 11.0,
+        y0: lat0,
+        dx: step,
+        dy: -step,
+        crs: Crs::Geographic { epsg: Some(4326) },
+        geokeys: None,
+    };
+    let dem = Dem::from_heights("geo", cols, rows, &h, g).unwrap();
+    let (v, c) = vehicle("mazzetto2013-conventional.toml");
+    let tv = TerrainVehicle::new(&v, &c).unwrap();
+    let p = Placement {
+        col: 30.0,
+        row: 30.0,
+        yaw_rad: std::f64::consts::PI, // nose west: the slope rises to the right
+        accel_m_s2: DVec3::ZERO,
+    };
+    let got = place(&dem, &tv, &p, false).unwrap();
+    // Cells are about 0.77 m east by 1.11 m north here (a sphere of the
+    // equator's radius is within 1 % of the ellipsoid's radii).
+    let (mx, my) = dem.metres_per_cell(30.0);
+    let k = tipover_terrain::geodesy::WGS84_A_M * std::f64::consts::PI / 180.0 * step;
+    assert!(
+        (mx / (k * (lat0 - 30.0 * step).to_radians().cos()) - 1.0).abs() < 0.01,
+        "{mx}"
+    );
+    assert!((my + step * m_per_deg_lat).abs() < 1e-3, "{my}");
+    assert!(
+        (got.slope_rad - 0.2f64.atan()).abs() < 1e-6,
+        "{}",
+        got.slope_rad.to_degrees()
+    );
+    // Nose west, north to the right: the right side is higher (negative cross-slope).
+    assert!((got.cross_slope_rad + 0.2f64.atan()).abs() < 1e-6);
+    let ev = Evaluator::new(&v, v.straight(), &c).unwrap();
+    let want = ev
+        .evaluate(tilted_gravity(
+            ev.stance().longitudinal,
+            -std::f64::consts::FRAC_PI_2,
+        )(0.2f64.atan()))
+        .unwrap();
+    assert!((got.roll_margin_rad - want.roll_margin_rad()).abs() < F32_HEIGHTS_TOL_RAD);
+}
