@@ -421,6 +421,8 @@ mod tests {
             "{e}"
         );
         assert!(check_size("s.tif", 1, 5, MAX_CELLS).is_err());
+        // The 20000 x 20000 raster of the issue fits (1.6 GB of heights).
+        assert!(check_size("farm.tif", 20_000, 20_000, MAX_CELLS).is_ok());
     }
 
     #[test]

@@ -123,22 +123,15 @@ pub fn read(path: &Path, options: ReadOptions) -> Result<Dem, DemError> {
         .map_err(|e| tiff_err("BitsPerSample", e))?
         .and_then(|v| v.first().copied())
         .unwrap_or(1);
-    let kind = match (format, bits) {
-        (3, 32) => "float32",
-        (3, 64) => "float64",
-        (2, 16) => "int16",
-        (2, 32) => "int32",
-        (1, 16) => "uint16",
-        (1, 32) => "uint32",
-        (1, 8) => "uint8",
+    match (format, bits) {
+        (3, 32) | (3, 64) | (2, 16) | (2, 32) | (1, 8) | (1, 16) | (1, 32) => {}
         _ => {
             return Err(DemError::format(
                 &name,
                 format!("unsupported sample type ({bits}-bit, sample format {format}); supported: float32, float64, int16, int32, uint8, uint16, uint32"),
             ))
         }
-    };
-    let _ = kind;
+    }
 
     // Georeferencing.
     let doubles =

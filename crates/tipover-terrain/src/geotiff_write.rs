@@ -17,8 +17,6 @@ use crate::dem::{Crs, Dem, GeoKeys};
 
 /// The nodata value written.
 pub const NODATA: f32 = -9999.0;
-/// Most bands.
-pub const MAX_BANDS: usize = 8;
 
 /// Tags of GeoTIFF and GDAL (OGC 19-008r4; GDAL's TIFF driver).
 const GEO_DOUBLE_PARAMS: u16 = 34736;
