@@ -419,3 +419,49 @@ fn report_adds_the_risk_map_and_the_path_profile() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn the_sample_paths_geojson_opens_in_gdals_vector_reader() {
+    let d = tmp("ogr");
+    let gj = d.join("sample.geojson");
+    let o = tipover(&[
+        "path",
+        "--vehicle",
+        "docs/sample-dem/tractor-on-tyres.toml",
+        "--dem",
+        "docs/sample-dem/hillside.tif",
+        "--path",
+        "docs/sample-dem/hillside-path.csv",
+        "--geojson",
+        gj.to_str().unwrap(),
+    ]);
+    // The sample route has a danger interval: exit code 1, not an error.
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    let points = text(&o.stdout)
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .count()
+        - 1;
+    let have = Command::new("ogrinfo")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !have {
+        if std::env::var("TIPOVER_REQUIRE_GDAL").as_deref() == Ok("1") {
+            panic!("TIPOVER_REQUIRE_GDAL=1 but ogrinfo is not on PATH");
+        }
+        eprintln!("SKIP: ogrinfo: GDAL is not installed");
+        return;
+    }
+    let info = Command::new("ogrinfo")
+        .args(["-so", "-al"])
+        .arg(&gj)
+        .output()
+        .unwrap();
+    let s = text(&info.stdout);
+    assert!(info.status.success(), "{}", text(&info.stderr));
+    assert!(s.contains("Geometry: Line String"), "{s}");
+    assert!(s.contains(&format!("Feature Count: {}", points - 1)), "{s}");
+    assert!(s.contains("UTM zone 32N"), "{s}");
+    assert!(s.contains("si_roll: Real"), "{s}");
+}
