@@ -197,6 +197,12 @@ pub fn load_vehicle(path: &Path) -> Result<(tipover::file::VehicleFile, TerrainV
             path.display()
         )
     })?;
+    if tv.evaluator().model().tyres().iter().any(|t| t.rigid) {
+        eprintln!(
+            "warning: {}: rigid tyre contacts (no tyre_stiffness_n_m): where the ground under the tyres is not a plane the statics core's results with rigid contacts are noisy, and may have no tipping mode (always so with a pivoting axle); a tyre stiffness gives smooth results (ARCHITECTURE.md, known problems of the core on uneven ground)",
+            path.display()
+        );
+    }
     Ok((file, tv))
 }
 
@@ -406,7 +412,7 @@ pub fn run(args: &Args) -> Result<bool> {
         .count();
     if unanswered > 0 {
         eprintln!(
-            "warning: {unanswered} of {} points have no answer from the statics core (an equilibrium without a tipping mode; seen with rigid contacts and a joint on uneven ground: give the tyres a stiffness, tyre_stiffness_n_m)",
+            "warning: {unanswered} of {} points have no answer from the statics core (an equilibrium without a tipping mode of some class; seen with rigid contacts on uneven ground: give the tyres a stiffness, tyre_stiffness_n_m)",
             res.samples.len()
         );
     }
