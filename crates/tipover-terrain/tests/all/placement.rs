@@ -355,3 +355,64 @@ fn on_a_geographic_dem_cell_sizes_become_metres_at_the_row() {
         .unwrap();
     assert!((got.roll_margin_rad - want.roll_margin_rad()).abs() < F32_HEIGHTS_TOL_RAD);
 }
+
+/// Turning the terrain and the vehicle together by a quarter turn about
+/// the vertical changes nothing: the grid maps onto itself, so the
+/// bilinear surface, the fitted plane and the core's problem are the same
+/// up to rounding. Tyre springs, a wavy hillside: the core on uneven ground.
+#[test]
+fn a_quarter_turn_of_terrain_and_vehicle_together_changes_nothing() {
+    let (v, c) = vehicle("mazzetto2013-conventional.toml");
+    let c = tipover::mechanics::ContactSpec {
+        stiffness_n_m: [Some(2e5); 4],
+        ..c
+    };
+    let tv = TerrainVehicle::new(&v, &c).unwrap();
+    // Around the site at (10, -10) m (cell (20, 20) of 0.5 m cells).
+    let f = |x: f64, y: f64| 0.25 * y + 0.1 * x + 0.08 * (0.9 * x).sin() * (0.7 * y).cos();
+    let (e0, n0) = (10.0, -10.0);
+    let dem = dem_of(41, 41, 0.5, |e, n| f(e - e0, n - n0));
+    // The terrain turned by +90 degrees: the point (x, y) of the turned one
+    // was at (y, -x).
+    let turned = dem_of(41, 41, 0.5, |e, n| f(n - n0, -(e - e0)));
+    // Converged to forces below 1e-6 of the weight: angles agree to about that.
+    const SOLVER_TOL_RAD: f64 = 1e-6;
+    for k in 0..8 {
+        let yaw = k as f64 * 0.8 + 0.1;
+        let p = |yaw_rad: f64| Placement {
+            col: 20.0,
+            row: 20.0,
+            yaw_rad,
+            accel_m_s2: DVec3::ZERO,
+        };
+        let a = place(&dem, &tv, &p(yaw), true).unwrap();
+        let b = place(&turned, &tv, &p(yaw + std::f64::consts::FRAC_PI_2), true).unwrap();
+        assert_eq!(a.method, Method::Core);
+        assert!(
+            (a.roll_margin_rad - b.roll_margin_rad).abs() < SOLVER_TOL_RAD,
+            "{k}: {} {}",
+            a.roll_margin_rad,
+            b.roll_margin_rad
+        );
+        assert!(
+            (a.pitch_margin_rad - b.pitch_margin_rad).abs() < SOLVER_TOL_RAD,
+            "{k}"
+        );
+        assert!(
+            (a.roll_rad - b.roll_rad).abs() < SOLVER_TOL_RAD
+                && (a.pitch_rad - b.pitch_rad).abs() < SOLVER_TOL_RAD
+        );
+        assert!((a.si_roll - b.si_roll).abs() < 1e-4 && (a.si_pitch - b.si_pitch).abs() < 1e-4);
+        // Loads to the solver's force tolerance, 1e-6 of the weight.
+        let (la, lb) = (a.loads.unwrap(), b.loads.unwrap());
+        let w = v.mass_kg() * tipover::STANDARD_GRAVITY_M_S2;
+        for i in 0..4 {
+            assert!(
+                (la.normal_n[i] - lb.normal_n[i]).abs() < 1e-6 * w,
+                "{k} {i}: {} {}",
+                la.normal_n[i],
+                lb.normal_n[i]
+            );
+        }
+    }
+}
