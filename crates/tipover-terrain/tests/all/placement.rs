@@ -416,3 +416,41 @@ fn a_quarter_turn_of_terrain_and_vehicle_together_changes_nothing() {
         }
     }
 }
+
+/// A symmetric tractor on terrain mirrored about its longitudinal axis:
+/// the same margins, the roll and the lateral load transfer negated, the
+/// tipping side swapped.
+#[test]
+fn mirrored_terrain_mirrors_a_symmetric_tractor() {
+    let (v, c) = vehicle("mazzetto2013-conventional.toml");
+    let c = tipover::mechanics::ContactSpec {
+        stiffness_n_m: [Some(2e5); 4],
+        ..c
+    };
+    let tv = TerrainVehicle::new(&v, &c).unwrap();
+    let f =
+        |x: f64, y: f64| 0.05 * x + 0.2 * y + 0.06 * (0.8 * x + 0.3).sin() * (0.6 * y + 0.2).cos();
+    let (e0, n0) = (10.0, -10.0);
+    let dem = dem_of(41, 41, 0.5, |e, n| f(e - e0, n - n0));
+    let mirrored = dem_of(41, 41, 0.5, |e, n| f(e - e0, -(n - n0)));
+    const SOLVER_TOL_RAD: f64 = 1e-6;
+    let p = Placement {
+        col: 20.0,
+        row: 20.0,
+        yaw_rad: 0.0,
+        accel_m_s2: DVec3::ZERO,
+    };
+    let a = place(&dem, &tv, &p, true).unwrap();
+    let b = place(&mirrored, &tv, &p, true).unwrap();
+    assert!((a.roll_margin_rad - b.roll_margin_rad).abs() < SOLVER_TOL_RAD);
+    assert!((a.pitch_margin_rad - b.pitch_margin_rad).abs() < SOLVER_TOL_RAD);
+    assert!(
+        (a.roll_rad + b.roll_rad).abs() < SOLVER_TOL_RAD
+            && (a.pitch_rad - b.pitch_rad).abs() < SOLVER_TOL_RAD
+    );
+    // The two DEMs round their f32 heights from different bases.
+    assert!((a.cross_slope_rad + b.cross_slope_rad).abs() < F32_HEIGHTS_TOL_RAD);
+    assert_ne!(a.roll_side, b.roll_side);
+    let (la, lb) = (a.loads.unwrap(), b.loads.unwrap());
+    assert!((la.ltr + lb.ltr).abs() < 1e-6, "{} {}", la.ltr, lb.ltr);
+}
