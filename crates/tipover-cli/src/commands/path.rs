@@ -36,7 +36,8 @@ use crate::vehicle_io;
 /// north), speed_m_s, curvature_1_m (positive left), accel_along_m_s2,
 /// accel_lateral_m_s2, slope_deg, slope_along_deg (nose up positive),
 /// cross_slope_deg (left side up positive), roll_deg (ISO: positive lowers
-/// the right side), pitch_deg (positive nose down), si_roll, si_pitch (%),
+/// the right side), pitch_deg (positive nose down), joint_deg (a pivoting
+/// axle's or an oscillating joint's angle), si_roll, si_pitch (%),
 /// roll_margin_deg, pitch_margin_deg, load_rl_n .. load_fr_n, ltr
 /// ((right - left) / total), method (closed-form: rigid body on a plane,
 /// or core), status (ok, tips, rolls-away, no-data, held-by-friction), danger.
@@ -95,6 +96,7 @@ pub struct Row {
     pub cross_slope_deg: Option<f64>,
     pub roll_deg: Option<f64>,
     pub pitch_deg: Option<f64>,
+    pub joint_deg: Option<f64>,
     pub si_roll: Option<f64>,
     pub si_pitch: Option<f64>,
     pub roll_margin_deg: Option<f64>,
@@ -165,6 +167,7 @@ pub fn row(s: &Sample) -> Row {
         cross_slope_deg: deg(|st| st.cross_slope_rad),
         roll_deg: deg(|st| st.roll_rad),
         pitch_deg: deg(|st| st.pitch_rad),
+        joint_deg: deg(|st| st.joint_rad),
         si_roll: ok.map(|st| st.si_roll),
         si_pitch: ok.map(|st| st.si_pitch),
         roll_margin_deg: deg(|st| st.roll_margin_rad),
@@ -328,12 +331,12 @@ pub fn run(args: &Args) -> Result<bool> {
     match args.format {
         Format::Csv | Format::Text => {
             writeln!(out, "# {}; {}", dem.source, dem.scale_note())?;
-            writeln!(out, "distance_m,x,y,bearing_deg,speed_m_s,curvature_1_m,accel_along_m_s2,accel_lateral_m_s2,slope_deg,slope_along_deg,cross_slope_deg,roll_deg,pitch_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,load_rl_n,load_rr_n,load_fl_n,load_fr_n,ltr,method,status,danger")?;
+            writeln!(out, "distance_m,x,y,bearing_deg,speed_m_s,curvature_1_m,accel_along_m_s2,accel_lateral_m_s2,slope_deg,slope_along_deg,cross_slope_deg,roll_deg,pitch_deg,joint_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,load_rl_n,load_rr_n,load_fl_n,load_fr_n,ltr,method,status,danger")?;
             for r in &rows {
                 let l = |i: usize| r.loads_n.map(|l| l[i]);
                 writeln!(
                     out,
-                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                    "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                     num(r.distance_m, 3),
                     r.x,
                     r.y,
@@ -347,6 +350,7 @@ pub fn run(args: &Args) -> Result<bool> {
                     o(r.cross_slope_deg, 3),
                     o(r.roll_deg, 3),
                     o(r.pitch_deg, 3),
+                    o(r.joint_deg, 3),
                     o(r.si_roll, 2),
                     o(r.si_pitch, 2),
                     o(r.roll_margin_deg, 3),
