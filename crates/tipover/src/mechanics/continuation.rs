@@ -2,9 +2,15 @@
 //! from level, the equilibrium followed from each step to the next, and the
 //! events found and bracketed: a tyre lifts, the joint reaches its stop,
 //! the vehicle slides, tips (no neighbouring equilibrium), or rolls away.
-//! Between events the vehicle moves as a mechanism; each step starts from
-//! the configuration the last one reached, so a body that fell onto a stop
-//! goes on from there.
+//!
+//! Between events the vehicle moves as a mechanism (rolling wheels, a
+//! joint). Each step starts from the configuration the last one reached,
+//! and a step that moves the vehicle far or loses the equilibrium is
+//! retried halved, so that the path is followed. A fall that a joint's stop
+//! catches is led through in joint steps ([`catch_on_stop`]), and the
+//! vehicle goes on from the stop. A wheel lifts where its load reaches
+//! zero; it lets go of the tangential force it held, so it may come down
+//! again a little further on.
 
 use glam::DVec3;
 
@@ -124,6 +130,14 @@ pub const MAX_EVENTS: usize = 12;
 pub const TILT_STEP_RAD: f64 = core::f64::consts::PI / 180.0;
 /// The tilt is raised to this, rad (89 degrees).
 pub const MAX_TILT_RAD: f64 = 89.0 * core::f64::consts::PI / 180.0;
+/// A step that moves the vehicle more than this (rad, or vehicle lengths)
+/// is retried halved, down to [`RETRY_STEP_RAD`].
+const MOTION_PER_STEP: f64 = 0.005;
+/// A fall onto a stop is led through in joint steps of this, rad.
+const LEAD_STEP_RAD: f64 = 0.25 * core::f64::consts::PI / 180.0;
+/// A failed step is retried halved down to this before the loss of
+/// equilibrium is bracketed, rad.
+const RETRY_STEP_RAD: f64 = TILT_STEP_RAD / 32.0;
 /// Bracket of a tip or roll-away, rad (1e-3 degrees: ten times finer than
 /// the 0.01 degree the events are asked to).
 pub const TIP_BRACKET_RAD: f64 = 1e-3 * core::f64::consts::PI / 180.0;
@@ -194,9 +208,8 @@ const FALL_TRAVEL: f64 = 0.02;
 /// length it moves is rolling away, not tipping.
 pub(crate) const ROLL_TURN: f64 = 0.2;
 
-/// An equilibrium reached by a jump from `from` is not a neighbouring one,
-/// unless a joint's stop caught the fall (a pivoting axle's body rolling
-/// onto its stop): then the vehicle goes on from there.
+/// An equilibrium reached by a jump from `from` is not a neighbouring one
+/// (a fall that a stop catches is led through by [`catch_on_stop`]).
 fn jumped(
     r: Result<Equilibrium, EquilibriumError>,
     from: &Equilibrium,
@@ -213,18 +226,79 @@ fn jumped(
     ];
     let travel =
         (eq.state.config.position_m - from.state.config.position_m).length() / model.length_m;
-    let caught = eq.at_stop != 0 && from.at_stop == 0;
-    if (turned[0].max(turned[1]) > FALL_RAD || travel > FALL_TRAVEL) && !caught {
+    if turned[0].max(turned[1]) > FALL_RAD || travel > FALL_TRAVEL {
         // Carried off without turning (in radians per vehicle length moved):
-        // rolling away; turning: a fall.
-        let lifted = (0..4).any(|i| !from.lifted[i] && eq.lifted[i]);
-        let rolls_away = !lifted && turned[0].max(turned[1]) < ROLL_TURN * travel;
+        // rolling away, even if a wheel lifted on the way (freeing a
+        // differential); turning: a fall.
+        let rolls_away = turned[0].max(turned[1]) < ROLL_TURN * travel;
         return Err(EquilibriumError::NoNeighbour {
             rolls_away,
             turned_rad: turned,
         });
     }
     Ok(eq)
+}
+
+/// The equilibrium that a fall from `from` reaches under `g` when a
+/// joint's stop catches it, if it does (a pivoting axle's chassis rolling
+/// onto its stop once a tyre tips onto its edge). The fall is a mechanism of
+/// one degree of freedom, the joint angle, with the wheels rolling: it is
+/// led from where it starts to either stop in steps of [`LEAD_STEP_RAD`],
+/// the joint held at each, so that the rolling is integrated along the way;
+/// then the joint is let go. The way down in energy is taken.
+fn catch_on_stop<G: Ground + ?Sized>(
+    model: &Model,
+    ground: &G,
+    from: &State,
+    from_eq: &Equilibrium,
+    g: glam::DVec3,
+) -> Option<(State, Equilibrium)> {
+    let j = model.joint?;
+    let stop = j.stop_rad?;
+    if from_eq.at_stop != 0 {
+        return None;
+    }
+    let free = Solver::new(model, ground);
+    let e0 = free.energy_j(from, g)?;
+    let mut best: Option<(State, Equilibrium, f64)> = None;
+    for sign in [1.0, -1.0] {
+        let (q0, q1) = (from.config.joint_rad, sign * stop);
+        let n = libm::ceil((q1 - q0).abs() / LEAD_STEP_RAD).max(1.0) as usize;
+        let mut st = *from;
+        let mut led = true;
+        for k in 1..=n {
+            let q = q0 + (q1 - q0) * (k as f64 / n as f64);
+            let held = Solver::new(model, ground).with_joint_held(Some(q));
+            if held.solve(&mut st, g).is_err() {
+                led = false;
+                break;
+            }
+        }
+        if !led {
+            continue;
+        }
+        let Ok(eq) = free.solve(&mut st, g) else {
+            continue;
+        };
+        let e = free.energy_j(&st, g).unwrap_or(f64::INFINITY);
+        if eq.at_stop != 0 && e < e0 && best.as_ref().is_none_or(|b| e < b.2) {
+            best = Some((st, eq, e));
+        }
+    }
+    best.map(|(s, e, _)| (s, e))
+}
+
+/// How far the vehicle moved from `a` to `b`: the most a body turned, rad,
+/// or its travel, in vehicle lengths.
+fn moved(a: &Equilibrium, b: &Equilibrium, model: &Model) -> f64 {
+    let angle = |x: glam::DMat3, y: glam::DMat3| {
+        let m = y * x.transpose();
+        libm::acos(((m.x_axis.x + m.y_axis.y + m.z_axis.z - 1.0) / 2.0).clamp(-1.0, 1.0))
+    };
+    let turned = angle(a.body_rotation[0], b.body_rotation[0])
+        .max(angle(a.body_rotation[1], b.body_rotation[1]));
+    let travel = (b.state.config.position_m - a.state.config.position_m).length() / model.length_m;
+    turned.max(travel)
 }
 
 fn part_of(model: &Model, turned: [f64; 2]) -> RollPart {
@@ -280,10 +354,18 @@ pub fn overturn<G: Ground + ?Sized>(
     let demand = |eq: &Equilibrium, a: f64| friction_demand(model, eq, path.gravity_m_s2(a));
     let mut slid = friction.is_some_and(|mu| demand(&level, 0.0) > mu);
     let (mut lo, mut lo_state, mut lo_eq) = (0.0, state, level);
-    let mut a = TILT_STEP_RAD;
+    let mut step = TILT_STEP_RAD;
+    let mut a = step;
     while a <= MAX_TILT_RAD + 1e-12 {
         let mut s = lo_state;
         match jumped(solver.solve(&mut s, path.gravity_m_s2(a)), &lo_eq, model) {
+            Ok(eq) if step > RETRY_STEP_RAD && moved(&lo_eq, &eq, model) > MOTION_PER_STEP => {
+                // The vehicle moves as a mechanism (rolling wheels, a joint):
+                // its path is integrated step by step, so the steps are kept
+                // short enough to follow it.
+                step *= 0.5;
+                a = lo + step;
+            }
             Ok(eq) => {
                 // Events between lo and a, in the order they come.
                 let mut found: [(f64, Option<Event>); 6] = [(f64::INFINITY, None); 6];
@@ -316,9 +398,11 @@ pub fn overturn<G: Ground + ?Sized>(
                     )
                 };
                 for i in 0..4 {
-                    if !lo_eq.lifted[i] && eq.lifted[i] {
-                        let (at, e) =
-                            bracket(&|e: &Equilibrium, _| e.lifted[i], EventKind::Lift(i));
+                    // A wheel lifts where its load goes to zero (it may come
+                    // down again, having let go of its grip).
+                    let off = |e: &Equilibrium| e.lifted[i] || e.released[i];
+                    if !lo_eq.lifted[i] && off(&eq) {
+                        let (at, e) = bracket(&|e: &Equilibrium, _| off(e), EventKind::Lift(i));
                         found[nf] = (at, Some(e));
                         nf += 1;
                     }
@@ -352,7 +436,18 @@ pub fn overturn<G: Ground + ?Sized>(
                 lo = a;
                 lo_state = s;
                 lo_eq = eq;
-                a += TILT_STEP_RAD;
+                step = TILT_STEP_RAD;
+                a = (lo + step).min(MAX_TILT_RAD.max(lo));
+                if lo >= MAX_TILT_RAD {
+                    break;
+                }
+            }
+            Err(EquilibriumError::NoNeighbour { .. }) if step > RETRY_STEP_RAD => {
+                // A long step may lose a neighbouring equilibrium that
+                // shorter ones keep (a mechanism moving far within a step):
+                // halve it before taking the loss as real.
+                step *= 0.5;
+                a = lo + step;
             }
             Err(EquilibriumError::NoNeighbour { .. }) => {
                 // Bracket the loss of equilibrium, continuing from below.
@@ -388,6 +483,34 @@ pub fn overturn<G: Ground + ?Sized>(
                     {
                         last = (rolls_away, turned_rad);
                     }
+                }
+                // A fall that a joint's stop catches (a pivoting axle's
+                // chassis rolling onto its stop once a tyre tips onto its
+                // edge): the vehicle goes on from the stop.
+                if let Some((st, eq)) =
+                    catch_on_stop(model, ground, &ls, &leq, path.gravity_m_s2(h))
+                {
+                    push(
+                        &mut out,
+                        Event {
+                            kind: EventKind::Stop(eq.at_stop),
+                            angle_rad: 0.5 * (l + h),
+                            loaded: leq.lifted.map(|x| !x),
+                            joint_rad: leq.joint_rad,
+                            part: RollPart::Whole,
+                            state: ls,
+                        },
+                    );
+                    on_step(h, &eq);
+                    lo = h;
+                    lo_state = st;
+                    lo_eq = eq;
+                    step = TILT_STEP_RAD;
+                    a = (lo + step).min(MAX_TILT_RAD.max(lo));
+                    if lo >= MAX_TILT_RAD {
+                        break;
+                    }
+                    continue;
                 }
                 // The part that goes first: from a search well past the tip.
                 let mut st = ls;

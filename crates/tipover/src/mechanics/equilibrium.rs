@@ -2,17 +2,26 @@
 //! every body, the joint angle and every contact's load, as a minimum of the
 //! potential energy reached from a previous equilibrium.
 //!
-//! The energy is the weight's (liquid settled perpendicular to the
-//! effective gravity), the tyres' radial springs (each contact segment by
-//! its two ends, half the tyre's stiffness each, compressed along the
-//! wheel's vertical axis, unilateral), the tangential conditions as stiff
-//! springs to where each loaded contact touched (braked: both directions;
-//! rolling: sideways only, the anchor rolling along with the wheel;
-//! differential: sideways, and the two wheels' rolling held equal and
-//! opposite), and the joint's stops. Damped Newton steps in a trust region
-//! find the minimum; a search that runs off (a body turned by more than
-//! [`MAX_EXCURSION_RAD`] or the vehicle carried off by more than
-//! [`MAX_TRAVEL`] of its length) has no neighbouring equilibrium.
+//! The energy is the sum of these terms:
+//! - the weight (liquid settled perpendicular to the effective gravity);
+//! - each tyre's radial spring. One spring per tyre, compressed along the
+//!   wheel's vertical axis and unilateral. It carries its contact segment,
+//!   which rocks freely about its centre within a tiny play ([`tyre_law`]):
+//!   four tyres on a plane share the load as four springs at their contact
+//!   centres, and a tyre rolled onto its edge bears on that edge with its
+//!   whole spring. A rigid contact is the same law with a stiff penalty;
+//! - the tangential conditions, as springs to where each contact touched
+//!   (its centre of pressure on the ground). Braked: both directions.
+//!   Rolling: sideways only, the anchor rolling along with the wheel.
+//!   Differential: sideways, and the two wheels' rolling held equal and
+//!   opposite. A tyre keeps its grip through a search; if it ends the search
+//!   lifted it lets go, and the search goes on;
+//! - the joint's stops.
+//!
+//! Damped Newton steps in a trust region find the minimum. A search that
+//! runs off has no neighbouring equilibrium: a body turned by more than
+//! [`MAX_EXCURSION_RAD`], or the vehicle carried off by more than
+//! [`MAX_TRAVEL`] of its length.
 
 use glam::{DMat3, DVec3};
 
@@ -102,6 +111,10 @@ pub struct Equilibrium {
     pub compression_m: [[f64; 2]; 4],
     /// Which tyres carry no load.
     pub lifted: [bool; 4],
+    /// Which tyres let go of their grip on the way here, their load having
+    /// gone to zero (a tyre may come down again elsewhere, without the
+    /// tangential force it held).
+    pub released: [bool; 4],
     /// Joint angle, rad (0 without a joint).
     pub joint_rad: f64,
     /// -1 or +1 when the joint rests on its stop that way, else 0.
@@ -154,6 +167,12 @@ pub enum EquilibriumError {
 pub const MAX_EXCURSION_RAD: f64 = 0.6;
 /// The vehicle carried this far (in its own lengths) has rolled away.
 pub const MAX_TRAVEL: f64 = 1.0;
+/// A search that stalls having carried the vehicle less than this (in its
+/// lengths) has not rolled away.
+const ROLL_MIN_TRAVEL: f64 = 1e-8;
+/// Newton iterations without halving the largest force before the search
+/// gives up.
+const STALL_ITERATIONS: usize = 80;
 /// Newton iterations before the search gives up.
 const MAX_ITERATIONS: usize = 600;
 /// Trust region: the largest step, in vehicle lengths (rotation: rad).
@@ -165,19 +184,35 @@ const FORCE_TOL: f64 = 1e-6;
 /// fraction of the segment (or while the vehicle moves, or when an end
 /// lifts); smaller shifts wait, so that Newton converges.
 const COP_STEP: f64 = 0.01;
+/// After this many Newton iterations of a search the centres of pressure
+/// stay where they are (unless an end lifts).
+const COP_SETTLE_ITERATIONS: usize = 40;
 /// A Newton step that moves the vehicle by more than this (rad, or vehicle
 /// lengths) moves the rolling anchors along with the wheels.
 const FOLLOW_STEP: f64 = 1e-5;
 /// Curvature below this fraction of the stiffest is taken as flat in the
 /// saddle-free step.
 const SADDLE_FLOOR: f64 = 1e-6;
-/// Finite-difference step of the Hessian, in vehicle lengths.
-const FD_STEP: f64 = 1e-9;
+/// Finite-difference step of the Hessian, in vehicle lengths, and at most
+/// this fraction of the narrowest contact onset (so that the onset's
+/// curvature is resolved).
+const FD_STEP: f64 = 1e-10;
+const FD_PER_ONSET: f64 = 0.1;
+/// A contact segment rocks freely about its centre while its ends'
+/// compressions differ by less than this fraction of the vehicle's length
+/// (a turn of about 1e-5 rad across a tyre): more than the differences that
+/// rigid contacts' penalty springs make under load, so that rigid contacts
+/// share the load as springs at the contact centres, and little enough that
+/// angles are within about 1e-3 degree of the segments' ends.
+const CAMBER_PLAY: f64 = 1e-6;
 /// Width of the smooth onset of a contact's radial spring, as a fraction of
-/// its compression under an eighth of the weight; an anchored contact end
-/// lifted by less than this still grips (rounding in a Newton step does not
-/// let a loaded contact slip).
-const RAMP: f64 = 0.1;
+/// its compression under an eighth of the weight: the loads of a contact
+/// about to lift differ from a linear spring's by less than this fraction of
+/// an eighth of the weight (1 N for a 9 kN tractor), which moves a lift by
+/// about a thousandth of a degree. An anchored contact lifted by less than
+/// this still grips (rounding in a Newton step does not let a loaded
+/// contact slip).
+const RAMP: f64 = 1e-3;
 
 /// The equilibrium solver for a model on a ground.
 #[derive(Debug)]
@@ -187,10 +222,18 @@ pub struct Solver<'a, G: ?Sized> {
     /// Tangential stiffness per tyre, N/m: a stiff penalty for a rigid
     /// contact, the tyre's radial stiffness for a sprung one (a tyre is about
     /// as stiff across its patch as radially; a rigid tangential spring on a
-    /// soft radial one would lock the patch as the body sinks and pitches).
+    /// soft radial one would lock the patches of two braked axles as the
+    /// body sinks and pitches on its springs).
     k_t: [f64; 4],
+    /// Finite-difference step of the Hessian, m.
+    fd_step_m: f64,
+    /// How far a contact segment's ends may differ in compression while it
+    /// rocks freely about its centre, m ([`tyre_law`]).
+    play_m: f64,
     /// Stop stiffness, N m / rad.
     k_stop: f64,
+    /// The joint held at this angle, rad (leading a mechanism step by step).
+    held_joint_rad: Option<f64>,
     ramp_m: [f64; 4],
     /// A body turned this far from the start has left it, rad.
     excursion_rad: f64,
@@ -245,6 +288,42 @@ impl Acc {
             }
         }
     }
+
+    /// The generalised force of a radial force `spring` (N, along the
+    /// wheel's vertical axis `zb`) at a contact end: minus `spring` times
+    /// the gradient of the end's compression.
+    #[inline]
+    fn press(&mut self, body: usize, g: &EndGeom, zb: DVec3, spring: f64) {
+        self.force(body, g.p, g.n * (spring / g.cz));
+        // The spring's axis turns with the body.
+        let extra = spring * g.d / (g.cz * g.cz);
+        let mt = zb.cross(g.n) * extra;
+        self.q[3] += mt.x;
+        self.q[4] += mt.y;
+        self.q[5] += mt.z;
+        if body == 1 {
+            if let Some((_, aw)) = self.joint_w {
+                self.q[6] += g.n.dot(aw.cross(zb)) * extra;
+            }
+        }
+    }
+}
+
+/// A contact segment's end against the ground.
+#[derive(Clone, Copy, Default)]
+struct EndGeom {
+    /// The end as a point of its body (world), m.
+    p: DVec3,
+    /// Where the spring's axis through it meets the ground, m.
+    q: DVec3,
+    /// The ground's normal there.
+    n: DVec3,
+    /// Cosine between the normal and the spring's axis (at least 0.1).
+    cz: f64,
+    /// Depth of `p` below the ground along the normal, m.
+    d: f64,
+    /// Compression from the spring's free length, m.
+    s: f64,
 }
 
 /// The radial spring's energy and force at compression `s` > 0: linear
@@ -264,6 +343,64 @@ fn contact_law(k: f64, s: f64, delta: f64) -> (f64, f64) {
     }
 }
 
+/// A tyre's radial law (SPEC section 10) from its segment ends'
+/// compressions `s` (from the spring's free length, along the wheel's
+/// vertical axis): one spring of stiffness `k` (a stiff penalty for a rigid
+/// contact), onset `ramp`. Its contact segment rocks freely about its centre
+/// while the ends' compressions differ by less than the play `play` (so the
+/// load acts at the contact centre, and four tyres on a plane share it as
+/// four springs at their centres); beyond, the segment bears on its lower
+/// end, which then carries the whole load on the whole spring. The blend
+/// between the two is C2 over a further `play`. Returns the energy and each
+/// end's force along the spring's axis.
+fn tyre_law(k: f64, ramp: f64, play: f64, s: [f64; 2]) -> TyreLaw {
+    let mean = 0.5 * (s[0] + s[1]);
+    let half = 0.5 * (s[0] - s[1]);
+    let x = half.abs() - play;
+    // phi(x): 0 below the play, slope rising smoothly to 1 over `play`.
+    let (phi, dphi) = if x <= 0.0 {
+        (0.0, 0.0)
+    } else if x < play {
+        let t = x / play;
+        (
+            play * (t * t * t - 0.5 * t * t * t * t),
+            t * t * (3.0 - 2.0 * t),
+        )
+    } else {
+        (x - 0.5 * play, 1.0)
+    };
+    let c = mean + phi;
+    if c <= 0.0 {
+        return TyreLaw::default();
+    }
+    let (energy, spring) = contact_law(k, c, ramp);
+    let lean = 0.5 * dphi * half.signum();
+    let share = [0.5 + lean, 0.5 - lean];
+    TyreLaw {
+        energy,
+        load: spring,
+        share,
+    }
+}
+
+/// A tyre's radial law at one configuration ([`tyre_law`]).
+#[derive(Clone, Copy, Default)]
+struct TyreLaw {
+    /// Energy, J.
+    energy: f64,
+    /// The spring's force, N.
+    load: f64,
+    /// How the force, and the compression's change, share between the
+    /// two ends (summing to 1).
+    share: [f64; 2],
+}
+
+impl TyreLaw {
+    fn end_forces(&self) -> [f64; 2] {
+        [self.load * self.share[0], self.load * self.share[1]]
+    }
+}
+
 fn tangent(v: DVec3, n: DVec3) -> DVec3 {
     let t = v - n * v.dot(n);
     let l = t.length();
@@ -278,6 +415,8 @@ fn tangent(v: DVec3, n: DVec3) -> DVec3 {
 #[derive(Clone, Copy, Default)]
 struct Detail {
     end_loads_n: [[f64; 2]; 4],
+    /// Each end's spring force, N: positive where it presses.
+    spring_n: [[f64; 2]; 4],
     compression_m: [[f64; 2]; 4],
     tangential_n: [DVec3; 4],
     body_cg_m: [DVec3; 2],
@@ -289,25 +428,27 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         let w = model.mass_kg * crate::STANDARD_GRAVITY_M_S2;
         let l = model.length_m;
         let rigid_t = w / (super::model::RIGID_DEFLECTION * l);
-        let k_t = core::array::from_fn(|i| {
-            let t = &model.tyres[i];
-            if t.rigid {
-                rigid_t
-            } else {
-                t.stiffness_n_m
-            }
-        });
-        // The smooth onset: a tenth of a rigid contact's compression under an
+        // The smooth onset: a tenth of a spring's compression under an
         // eighth of the weight, and never more than a micron per metre of
         // vehicle (a tyre spring then keeps its load over stiffness to 1e-4).
-        let ramp_m = core::array::from_fn(|i| {
-            (RAMP * (w / 8.0) / (model.tyres[i].stiffness_n_m / 2.0)).min(1e-6 * l)
-        });
+        let onset = |k: f64| (RAMP * (w / 8.0) / k).min(1e-6 * l);
+        let ramp_m: [f64; 4] = core::array::from_fn(|i| onset(model.tyres[i].stiffness_n_m));
+        let narrowest = ramp_m.iter().fold(f64::INFINITY, |a, &r| a.min(r));
         Self {
             model,
             ground,
-            k_t,
+            k_t: core::array::from_fn(|i| {
+                let t = &model.tyres[i];
+                if t.rigid {
+                    rigid_t
+                } else {
+                    t.stiffness_n_m
+                }
+            }),
+            play_m: CAMBER_PLAY * l,
+            fd_step_m: (FD_STEP * l).min(FD_PER_ONSET * narrowest),
             k_stop: w * l / super::model::RIGID_DEFLECTION,
+            held_joint_rad: None,
             ramp_m,
             excursion_rad: MAX_EXCURSION_RAD,
             travel: MAX_TRAVEL,
@@ -321,6 +462,13 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     pub fn with_limits(mut self, excursion_rad: f64, travel: f64) -> Self {
         self.excursion_rad = excursion_rad.min(MAX_EXCURSION_RAD);
         self.travel = travel.min(MAX_TRAVEL);
+        self
+    }
+
+    /// The same solver with the joint held at `q` rad, as if by a stiff
+    /// stop on either side: a mechanism led through its path step by step.
+    pub(crate) fn with_joint_held(mut self, q: Option<f64>) -> Self {
+        self.held_joint_rad = q;
         self
     }
 
@@ -353,6 +501,39 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     0.0
                 },
         }
+    }
+
+    /// Tyre `i`'s end `e` against the ground, the spring's axis along `zb`.
+    fn end_geom(
+        &self,
+        c: &Config,
+        i: usize,
+        e: usize,
+        zb: DVec3,
+    ) -> Result<EndGeom, EquilibriumError> {
+        let m = self.model;
+        let tyre = &m.tyres[i];
+        let p = world(m, c, tyre.body, tyre.ends_m[e]);
+        let xy = p.truncate();
+        let (Some(h), Some(n)) = (self.ground.height_m(xy), self.ground.normal(xy)) else {
+            return Err(EquilibriumError::OffGround);
+        };
+        let cz = n.dot(zb).max(0.1);
+        let d = n.z * (h - p.z);
+        Ok(EndGeom {
+            p,
+            q: p + zb * (d / cz),
+            n,
+            cz,
+            d,
+            s: d / cz + m.preload_m[i][e],
+        })
+    }
+
+    /// Tyre `i`'s normal law at end compressions `s` ([`tyre_law`]).
+    fn normal_law(&self, i: usize, s: [f64; 2]) -> TyreLaw {
+        let t = &self.model.tyres[i];
+        tyre_law(t.stiffness_n_m, self.ramp_m[i], self.play_m, s)
     }
 
     /// Energy, generalised force and the contact details at `state`.
@@ -400,105 +581,100 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 world(m, c, b, body.cg_m)
             };
         }
-        // Tyres.
-        let mut touching = [false; 4];
+        // Tyres: the normal law at each end, then the tangential conditions
+        // at each tyre's centre of pressure on the ground.
+        let mut geo = [[EndGeom::default(); 2]; 4];
+        let mut laws = [TyreLaw::default(); 4];
         for (i, tyre) in m.tyres.iter().enumerate() {
             let b = tyre.body;
             let zb = rots[b].z_axis;
-            let k_end = tyre.stiffness_n_m / 2.0;
-            let lat_w = rots[b] * tyre.lateral;
             for e in 0..2 {
-                let p = world(m, c, b, tyre.ends_m[e]);
-                let xy = p.truncate();
-                let (Some(h), Some(n)) = (self.ground.height_m(xy), self.ground.normal(xy)) else {
-                    return Err(EquilibriumError::OffGround);
-                };
-                let cz = n.dot(zb).max(0.1);
-                let d = n.z * (h - p.z);
-                let s = d / cz + m.preload_m[i][e];
-                detail.compression_m[i][e] = s;
-                if s > 0.0 {
-                    let (energy, spring) = contact_law(k_end, s, self.ramp_m[i]);
-                    acc.e += energy;
-                    let fmag = spring / cz;
-                    acc.force(b, p, n * fmag);
-                    // The spring's axis turns with the body.
-                    let extra = spring * d / (cz * cz);
-                    let mt = zb.cross(n) * extra;
-                    acc.q[3] += mt.x;
-                    acc.q[4] += mt.y;
-                    acc.q[5] += mt.z;
-                    if b == 1 {
-                        if let Some((_, aw)) = joint_w {
-                            acc.q[6] += n.dot(aw.cross(zb)) * extra;
-                        }
-                    }
-                    detail.end_loads_n[i][e] = fmag;
+                geo[i][e] = self.end_geom(c, i, e, zb)?;
+            }
+            let s = [geo[i][0].s, geo[i][1].s];
+            detail.compression_m[i] = s;
+            laws[i] = self.normal_law(i, s);
+            acc.e += laws[i].energy;
+            let forces = laws[i].end_forces();
+            for e in 0..2 {
+                if forces[e] > 0.0 {
+                    detail.spring_n[i][e] = forces[e];
+                    acc.press(b, &geo[i][e], zb, forces[e]);
+                    detail.end_loads_n[i][e] = forces[e] / geo[i][e].cz;
                 }
             }
+        }
+        // Tangential displacement of each anchored tyre's centre of
+        // pressure, split along the wheel's rolling direction on the ground
+        // and across it. A tyre anchored in this search grips, lifted or
+        // not: the search lets a tyre that ends it lifted go and searches
+        // on, so that the energy it minimises stays smooth.
+        let mut frame = [(DVec3::ZERO, DVec3::ZERO, 0.0, 0.0); 4];
+        let mut tang = [DVec3::ZERO; 4];
+        for (i, tyre) in m.tyres.iter().enumerate() {
             let Some([a0, a1]) = state.anchors.tyres[i] else {
                 continue;
             };
-            touching[i] = true;
             let lam = state.anchors.cop[i];
-            let p0 = world(m, c, b, tyre.ends_m[0]);
-            let p1 = world(m, c, b, tyre.ends_m[1]);
-            let pc = p0 * (1.0 - lam) + p1 * lam;
+            let pc = geo[i][0].q * (1.0 - lam) + geo[i][1].q * lam;
             let n = self.ground.normal(pc.truncate()).unwrap_or(DVec3::Z);
+            let across = tangent(rots[tyre.body] * tyre.lateral, n);
+            let along = n.cross(across);
             let u = pc - (a0 * (1.0 - lam) + a1 * lam);
-            let (energy, f) = match tyre.wheels {
-                Wheels::Braked => {
-                    let ut = u - n * u.dot(n);
-                    (0.5 * self.k_t[i] * ut.length_squared(), -ut * self.k_t[i])
-                }
-                Wheels::Rolling | Wheels::Differential => {
-                    let l = tangent(lat_w, n);
-                    let el = u.dot(l);
-                    (0.5 * self.k_t[i] * el * el, -l * (self.k_t[i] * el))
-                }
-            };
-            acc.e += energy;
-            acc.force(b, p0, f * (1.0 - lam));
-            acc.force(b, p1, f * lam);
-            detail.tangential_n[i] += f;
+            let (ea, ec) = (u.dot(along), u.dot(across));
+            frame[i] = (along, across, ea, ec);
+            let k = self.k_t[i];
+            acc.e += 0.5 * k * ec * ec;
+            tang[i] -= across * (k * ec);
+            if tyre.wheels == Wheels::Braked {
+                acc.e += 0.5 * k * ea * ea;
+                tang[i] -= along * (k * ea);
+            }
         }
         // Differentials: the two wheels' rolling equal and opposite.
         for axle in 0..2 {
             let (li, ri) = (2 * axle, 2 * axle + 1);
-            if m.tyres[li].wheels != Wheels::Differential {
-                continue;
-            }
-            let (Some(al), Some(ar)) = (state.anchors.tyres[li], state.anchors.tyres[ri]) else {
-                continue;
-            };
-            let mut sigma = 0.0;
-            let mut dirs = [DVec3::ZERO; 2];
-            let mut ends = [[DVec3::ZERO; 2]; 2];
-            for (k, (i, a)) in [(li, al), (ri, ar)].into_iter().enumerate() {
-                let t = &m.tyres[i];
-                let lam = state.anchors.cop[i];
-                let p0 = world(m, c, t.body, t.ends_m[0]);
-                let p1 = world(m, c, t.body, t.ends_m[1]);
-                let pc = p0 * (1.0 - lam) + p1 * lam;
-                let n = self.ground.normal(pc.truncate()).unwrap_or(DVec3::Z);
-                let f = tangent(rots[t.body] * t.forward, n);
-                sigma += (pc - (a[0] * (1.0 - lam) + a[1] * lam)).dot(f);
-                dirs[k] = f;
-                ends[k] = [p0, p1];
-            }
-            let kd = self.k_t[li].min(self.k_t[ri]);
-            acc.e += 0.5 * kd * sigma * sigma;
-            for (k, i) in [li, ri].into_iter().enumerate() {
-                let t = &m.tyres[i];
-                let lam = state.anchors.cop[i];
-                let f = -dirs[k] * (kd * sigma);
-                acc.force(t.body, ends[k][0], f * (1.0 - lam));
-                acc.force(t.body, ends[k][1], f * lam);
-                detail.tangential_n[i] += f;
+            let both = state.anchors.tyres[li].is_some() && state.anchors.tyres[ri].is_some();
+            if m.tyres[li].wheels == Wheels::Differential && both {
+                let sigma = frame[li].2 + frame[ri].2;
+                let kd = self.k_t[li].min(self.k_t[ri]);
+                acc.e += 0.5 * kd * sigma * sigma;
+                for i in [li, ri] {
+                    tang[i] -= frame[i].0 * (kd * sigma);
+                }
             }
         }
-        // Stops.
+        for (i, tyre) in m.tyres.iter().enumerate() {
+            if state.anchors.tyres[i].is_none() {
+                continue;
+            }
+            let b = tyre.body;
+            let zb = rots[b].z_axis;
+            let lam = state.anchors.cop[i];
+            let f = tang[i];
+            for (e, share) in [(0, 1.0 - lam), (1, lam)] {
+                let g = &geo[i][e];
+                acc.force(b, g.q, f * share);
+                // The contact point slides along the spring's axis as the
+                // spring compresses: the spring carries the ground force's
+                // component along its axis, tangential part included.
+                let along_axis = -f.dot(zb) * share;
+                acc.press(b, g, zb, along_axis);
+                if detail.spring_n[i][e] > 0.0 {
+                    detail.end_loads_n[i][e] += along_axis / g.cz;
+                }
+            }
+            if laws[i].load > 0.0 {
+                detail.tangential_n[i] = f;
+            }
+        }
+        // Stops, and a joint held where a mechanism is led.
         if let Some(j) = &m.joint {
+            if let Some(q) = self.held_joint_rad {
+                let over = c.joint_rad - q;
+                acc.e += 0.5 * self.k_stop * over * over;
+                acc.q[6] -= self.k_stop * over;
+            }
             if let Some(stop) = j.stop_rad {
                 let over = c.joint_rad.abs() - stop;
                 if over > 0.0 {
@@ -526,32 +702,40 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     /// Touching contacts get anchors where they are; lifted ones lose them;
     /// rolling anchors roll along with their wheel (the rolling condition is
     /// on velocities, so it is integrated step by step).
-    fn update_anchors(&self, state: &mut State, follow: bool) {
+    fn update_anchors(&self, state: &mut State, follow: bool, settled_cop: bool, release: bool) {
         let m = self.model;
         let c = state.config;
         // Each tyre's centre of pressure moved along since its anchors were
         // set, and the wheel's rolling direction there.
         let mut rolled = [(0.0f64, DVec3::ZERO); 4];
+        let mut touching = [false; 4];
         for (i, tyre) in m.tyres.iter().enumerate() {
             let rot = body_rotation(m, &c, tyre.body);
             let zb = rot.z_axis;
             let mut comp = [f64::NEG_INFINITY; 2];
-            let mut ground = [DVec3::ZERO; 2];
             let mut pts = [DVec3::ZERO; 2];
             for e in 0..2 {
-                let p = world(m, &c, tyre.body, tyre.ends_m[e]);
-                let xy = p.truncate();
-                pts[e] = p;
-                if let (Some(h), Some(n)) = (self.ground.height_m(xy), self.ground.normal(xy)) {
-                    comp[e] = n.z * (h - p.z) / n.dot(zb).max(0.1) + m.preload_m[i][e];
-                    ground[e] = DVec3::new(xy.x, xy.y, h);
+                if let Ok(g) = self.end_geom(&c, i, e, zb) {
+                    comp[e] = g.s;
+                    pts[e] = g.q;
                 }
             }
             if comp[0] <= -self.ramp_m[i] && comp[1] <= -self.ramp_m[i] {
-                state.anchors.tyres[i] = None;
+                // Lifted. A search's step may lift a loaded tyre on its way:
+                // it keeps its grip for when it comes down again within the
+                // search, and lets go once the search ends with it lifted.
+                if release {
+                    state.anchors.tyres[i] = None;
+                }
                 continue;
             }
-            let (w0, w1) = (comp[0].max(0.0), comp[1].max(0.0));
+            touching[i] = true;
+            let ground = pts;
+            let [w0, w1] = if comp[0].is_finite() && comp[1].is_finite() {
+                self.normal_law(i, comp).end_forces()
+            } else {
+                [comp[0].max(0.0), comp[1].max(0.0)]
+            };
             let old = state.anchors.cop[i];
             // The centre of pressure follows the loads while the vehicle
             // moves, or jumps to the loaded end when the other lifts; near
@@ -564,7 +748,14 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             } else if fresh > 1.0 - COP_STEP {
                 fresh = 1.0;
             }
-            let lam = if follow || w0 == 0.0 || w1 == 0.0 || (fresh - old).abs() > COP_STEP {
+            // A search that lingers holds it still (a centre of pressure
+            // chasing the loads it moves can keep Newton from converging),
+            // unless an end lifts.
+            let lam = if w0 == 0.0 || w1 == 0.0 {
+                fresh
+            } else if settled_cop {
+                old
+            } else if follow || (fresh - old).abs() > COP_STEP {
                 fresh
             } else {
                 old
@@ -582,10 +773,10 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             }
             let pc = pts[0] * (1.0 - lam) + pts[1] * lam;
             let n = self.ground.normal(pc.truncate()).unwrap_or(DVec3::Z);
-            let f = tangent(rot * tyre.forward, n);
+            let f = n.cross(tangent(rot * tyre.lateral, n));
             let along = (pc - (a[0] * (1.0 - lam) + a[1] * lam)).dot(f);
             rolled[i] = (along, f);
-            if follow && tyre.wheels == Wheels::Rolling {
+            if tyre.wheels == Wheels::Rolling {
                 a[0] += f * along;
                 a[1] += f * along;
             }
@@ -595,10 +786,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             if m.tyres[li].wheels != Wheels::Differential {
                 continue;
             }
-            match (
-                state.anchors.tyres[li].is_some(),
-                state.anchors.tyres[ri].is_some(),
-            ) {
+            match (touching[li], touching[ri]) {
                 (true, true) => {
                     // Equal and opposite rolling is free; the common part is held.
                     let half = 0.5 * (rolled[li].0 - rolled[ri].0);
@@ -645,26 +833,30 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         // rolling condition is on velocities and is integrated step by
         // step); near the equilibrium they stay, so that Newton converges.
         let mut follow = true;
-        let mut loaded_at_start: Option<[bool; 4]> = None;
-        let mut lifted_on_the_way = false;
+        let mut released = [false; 4];
+        let mut best = (f64::INFINITY, 0usize);
         for iter in 0..MAX_ITERATIONS {
-            self.update_anchors(state, follow);
+            self.update_anchors(state, follow, iter >= COP_SETTLE_ITERATIONS, false);
             let (e, q, detail) = self.eval(state, g)?;
-            let loaded = detail.end_loads_n.map(|l| l[0] > 0.0 || l[1] > 0.0);
-            match loaded_at_start {
-                None => loaded_at_start = Some(loaded),
-                Some(l0) => {
-                    lifted_on_the_way |= (0..4).any(|i| l0[i] && !loaded[i]);
-                }
-            }
             let grad = self.scaled_gradient(&q);
             let gmax = grad.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+            // A search that has not halved its largest force for a while
+            // is not converging to a neighbouring equilibrium.
+            if gmax < 0.5 * best.0 {
+                best = (gmax, iter);
+            } else if iter - best.1 > STALL_ITERATIONS && gmax >= 10.0 * tol {
+                let turned = self.turned(&start, &state.config);
+                return Err(self.ran_off(state, &start, turned));
+            }
             if gmax < tol {
-                return Ok(self.finish(state, &detail, iter));
+                if self.release_lifted(state, &mut released) {
+                    continue;
+                }
+                return Ok(self.finish(state, &detail, iter, released));
             }
             // Hessian by forward differences of the gradient.
             let mut h: Mat7 = [[0.0; N]; N];
-            let eps = FD_STEP * l;
+            let eps = self.fd_step_m;
             for j in 0..n {
                 let mut d = [0.0; N];
                 d[j] = eps;
@@ -746,10 +938,13 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             if !accepted {
                 if gmax < 10.0 * tol {
                     // Rounding is all that is left.
-                    return Ok(self.finish(state, &detail, iter));
+                    if self.release_lifted(state, &mut released) {
+                        continue;
+                    }
+                    return Ok(self.finish(state, &detail, iter, released));
                 }
                 let turned = self.turned(&start, &state.config);
-                return Err(self.ran_off(state, &start, lifted_on_the_way, turned));
+                return Err(self.ran_off(state, &start, turned));
             }
             let moved = self.turned(&before, &state.config)[0]
                 + (state.config.position_m - before.position_m).length() / l;
@@ -760,11 +955,11 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 || turned[1] > self.excursion_rad
                 || travel > self.travel
             {
-                return Err(self.ran_off(state, &start, lifted_on_the_way, turned));
+                return Err(self.ran_off(state, &start, turned));
             }
         }
         let turned = self.turned(&start, &state.config);
-        Err(self.ran_off(state, &start, lifted_on_the_way, turned))
+        Err(self.ran_off(state, &start, turned))
     }
 
     /// Backtracking along `step` from `state` (energy `e`, gradient `grad`);
@@ -820,31 +1015,55 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         ]
     }
 
-    fn ran_off(
-        &self,
-        state: &State,
-        start: &Config,
-        lifted: bool,
-        turned_rad: [f64; 2],
-    ) -> EquilibriumError {
-        // Carried off on its wheels without lifting one and without turning
-        // much for the way it went: rolling away; otherwise tipping.
+    fn ran_off(&self, state: &State, start: &Config, turned_rad: [f64; 2]) -> EquilibriumError {
+        // Carried off on its wheels, without turning much for the way it
+        // went: rolling away (a wheel may lift as it goes, freeing a
+        // differential); otherwise, and when the search stalled where it
+        // started, tipping.
         let travel = (state.config.position_m - start.position_m).length() / self.scale();
-        let rolls_away = !lifted
-            && turned_rad[0].max(turned_rad[1])
-                < super::continuation::ROLL_TURN * travel.max(1e-12);
+        let rolls_away = travel > ROLL_MIN_TRAVEL
+            && turned_rad[0].max(turned_rad[1]) < super::continuation::ROLL_TURN * travel;
         EquilibriumError::NoNeighbour {
             rolls_away,
             turned_rad,
         }
     }
 
-    fn finish(&self, state: &State, d: &Detail, iterations: usize) -> Equilibrium {
+    /// Lifted tyres that still grip let go (noted in `released`); true if
+    /// one did.
+    fn release_lifted(&self, state: &mut State, released: &mut [bool; 4]) -> bool {
+        let m = self.model;
+        let c0 = state.config;
+        let mut any = false;
+        for i in 0..4 {
+            if state.anchors.tyres[i].is_none() {
+                continue;
+            }
+            let zb = body_rotation(m, &c0, m.tyres[i].body).z_axis;
+            let lifted = (0..2).all(|e| {
+                self.end_geom(&c0, i, e, zb)
+                    .map_or(true, |g| g.s <= -self.ramp_m[i])
+            });
+            if lifted {
+                state.anchors.tyres[i] = None;
+                released[i] = true;
+                any = true;
+            }
+        }
+        any
+    }
+
+    fn finish(
+        &self,
+        state: &State,
+        d: &Detail,
+        iterations: usize,
+        released: [bool; 4],
+    ) -> Equilibrium {
         let m = self.model;
         let c = state.config;
         let loads_n = core::array::from_fn(|i| d.end_loads_n[i][0] + d.end_loads_n[i][1]);
-        let lifted =
-            core::array::from_fn(|i| d.end_loads_n[i][0] <= 0.0 && d.end_loads_n[i][1] <= 0.0);
+        let lifted = core::array::from_fn(|i| d.spring_n[i][0] <= 0.0 && d.spring_n[i][1] <= 0.0);
         let (joint_rad, at_stop) = match &m.joint {
             Some(j) => {
                 let q = c.joint_rad;
@@ -873,6 +1092,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             tangential_n: d.tangential_n,
             compression_m: d.compression_m,
             lifted,
+            released,
             joint_rad,
             at_stop,
             cg_m: moment / mass,

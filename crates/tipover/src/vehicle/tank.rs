@@ -272,25 +272,65 @@ fn cut(size: DVec3, up: DVec3, k: f64) -> (f64, DVec3) {
 /// the box's reach in 50 steps, below any physical resolution.
 const SURFACE_STEPS: usize = 50;
 
+/// The level k of a free surface holding `target` of a tank's `full`
+/// volume, `volume(k)` rising from 0 at `lo` to `full` at `hi`: regula falsi
+/// (Illinois), kept in the bracket, at most [`SURFACE_STEPS`] cuts.
+fn surface_level(
+    mut lo: f64,
+    mut hi: f64,
+    full: f64,
+    target: f64,
+    volume: impl Fn(f64) -> f64,
+) -> f64 {
+    let (mut flo, mut fhi) = (-target, full - target);
+    let mut k = 0.5 * (lo + hi);
+    let mut side = 0i8;
+    for _ in 0..SURFACE_STEPS {
+        k = if fhi > flo {
+            (lo * fhi - hi * flo) / (fhi - flo)
+        } else {
+            0.5 * (lo + hi)
+        };
+        if !(k > lo && k < hi) {
+            k = 0.5 * (lo + hi);
+        }
+        let f = volume(k) - target;
+        if f.abs() <= 1e-14 * full || hi - lo <= 1e-15 * (hi.abs() + lo.abs()) {
+            break;
+        }
+        if f < 0.0 {
+            lo = k;
+            flo = f;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = k;
+            fhi = f;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    k
+}
+
 fn clipped_centroid(size: DVec3, fill: f64, g: DVec3) -> DVec3 {
     let up = -g.normalize();
     let target = fill * size.x * size.y * size.z;
     let c = corners(size);
-    let (mut lo, mut hi) = c
+    let (lo, hi) = c
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
             let f = up.dot(*p);
             (lo.min(f), hi.max(f))
         });
-    for _ in 0..SURFACE_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if cut(size, up, mid).0 < target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let (v, m) = cut(size, up, 0.5 * (lo + hi));
+    let k = surface_level(lo, hi, size.x * size.y * size.z, target, |k| {
+        cut(size, up, k).0
+    });
+    let (v, m) = cut(size, up, k);
     if v > 0.0 {
         m / v
     } else {
@@ -402,16 +442,9 @@ pub fn cylinder_liquid_centroid(l: f64, r: f64, fill: f64, g: DVec3) -> DVec3 {
     }
     let target = fill * core::f64::consts::PI * r * r * l;
     let reach = r + (g.x / DVec2::new(g.y, g.z).length()).abs() * l / 2.0;
-    let (mut lo, mut hi) = (-reach, reach);
-    for _ in 0..SURFACE_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if cylinder_cut(l, r, g, mid).0 < target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let (v, m) = cylinder_cut(l, r, g, 0.5 * (lo + hi));
+    let full = core::f64::consts::PI * r * r * l;
+    let k = surface_level(-reach, reach, full, target, |k| cylinder_cut(l, r, g, k).0);
+    let (v, m) = cylinder_cut(l, r, g, k);
     if v > 0.0 {
         m / v
     } else {

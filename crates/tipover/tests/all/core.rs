@@ -408,13 +408,15 @@ fn four_springs(c: &[DVec2; 4], p: DVec2, n: f64, k: [f64; 4]) -> [f64; 4] {
 fn the_wheel_whose_spring_would_pull_is_the_one_that_lifts() {
     use tipover::circle::{CircleSetup, Motion};
     let v = shipped("mazzetto2013-conventional.toml");
-    for (k, slope_deg) in [
-        ([1.0, 1.0, 1.0, 1.0], 30.0f64),
-        ([1.0, 1.0, 4.0, 4.0], 10.0),
-        ([1.0, 1.0, 4.0, 4.0], 30.0),
+    // Rigid contacts (the vehicle file's), then stiff springs.
+    for (k, slope_deg, rigid) in [
+        ([1.0, 1.0, 1.0, 1.0], 30.0f64, true),
+        ([1.0, 1.0, 1.0, 1.0], 30.0, false),
+        ([1.0, 1.0, 4.0, 4.0], 10.0, false),
+        ([1.0, 1.0, 4.0, 4.0], 30.0, false),
     ] {
         let contacts = ContactSpec {
-            stiffness_n_m: k.map(|x| Some(x * 1e9)),
+            stiffness_n_m: k.map(|x| (!rigid).then_some(x * 1e9)),
             ..ContactSpec::defaults(&v)
         };
         let steer = v.steady_turn(5.0).unwrap();
@@ -436,36 +438,203 @@ fn the_wheel_whose_spring_would_pull_is_the_one_that_lifts() {
         );
         let total: f64 = loads.normal_n.iter().sum();
         assert!((total - v.mass_kg() * -g.z).abs() < 1e-6 * total);
+        // And the loads are the springs' with the pulled one taken away
+        // (the expected 0 / 672.3 / 1817.1 / 5578.8 N for the
+        // first case).
+        let mut kept = k;
+        for &i in &pulled {
+            kept[i] = 0.0;
+        }
+        let want = four_springs(&centres, p, v.mass_kg() * -g.z, kept);
+        // Rigid contacts are penalty springs deflecting a millionth of the
+        // vehicle's size: the loads are the rigid ones to about 1e-5.
+        for (i, want) in want.iter().enumerate() {
+            assert!(
+                (loads.normal_n[i] - want).abs() < 1e-5 * total,
+                "k {k:?} slope {slope_deg} tyre {i}: {} against {want}",
+                loads.normal_n[i],
+            );
+        }
     }
 }
 
+/// Where, between `from` and 90 degrees of tilt along `path`, the foot of
+/// the centre of gravity along the gravity crosses the line from `a` to `b`
+/// (to the side away from `inside`); bisection, rad (infinite if it does
+/// not).
+fn crossing(
+    cg: DVec3,
+    path: &impl Fn(f64) -> DVec3,
+    from: f64,
+    [a, b]: [DVec2; 2],
+    inside: DVec2,
+) -> f64 {
+    let side = |q: DVec2| (b - a).perp_dot(q - a);
+    let s0 = side(inside).signum();
+    let out = |ang: f64| {
+        let g = path(ang);
+        let p = cg.truncate() + g.truncate() * (cg.z / -g.z);
+        side(p) * s0 <= 0.0
+    };
+    let (mut lo, mut hi) = (from, 89.9f64.to_radians());
+    assert!(!out(lo));
+    if !out(hi) {
+        return f64::INFINITY;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if out(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    lo
+}
+
 /// On open differentials a tractor standing on a slope is held by its
-/// drivelines: once a wheel of each axle has lifted, the other wheel of each
-/// turns freely and it rolls away (at heading 45 degrees, after the front
-/// right and then the rear right wheel lift); braked, the same tractor tips
-/// where the support polygon's closed form says.
+/// drivelines while a wheel of each axle is down; braked, it tips where the
+/// support polygon's closed form says.
+///
+/// Written here, apart from the library, for a rigid tractor at heading 45
+/// degrees: four springs at the contact centres say which wheel lifts first
+/// and when; on the other three the loads are the lever rule's, so a second
+/// wheel lifts where the foot of the centre of gravity crosses the line
+/// through the other two's centres; and the three tip where that foot leaves
+/// the hull of their contact segments. Whichever comes first decides: a
+/// second lift on the other axle frees both differentials and it rolls away;
+/// otherwise it tips.
 #[test]
-fn open_differentials_let_it_roll_once_a_wheel_of_each_axle_lifts() {
+fn open_differentials_hold_it_while_a_wheel_of_each_axle_is_down() {
     let v = shipped("mazzetto2013-articulated.toml");
     let h = 45f64.to_radians();
-    let r = tilt(&v, &ContactSpec::defaults(&v), h, None).unwrap();
-    let lifts: Vec<usize> = r
-        .overturn
-        .events()
+    let path = tilted_gravity(DVec2::X, h);
+    let st = v.stance_straight();
+    let centres: [DVec2; 4] = core::array::from_fn(|i| (st.contacts[i].a + st.contacts[i].b) / 2.0);
+    let cg = st.cg_m;
+    let n = |ang: f64| v.mass_kg() * -path(ang).z;
+    let foot = |ang: f64| {
+        let g = path(ang);
+        cg.truncate() + g.truncate() * (cg.z / -g.z)
+    };
+    // The first lift: the four springs' first to pull.
+    let (mut lo, mut hi) = (0.0, 89.0f64.to_radians());
+    let first_pull = |ang: f64| {
+        let f = four_springs(&centres, foot(ang), n(ang), [1.0; 4]);
+        (0..4).find(|&i| f[i] < 0.0)
+    };
+    assert!(first_pull(hi).is_some() && first_pull(lo).is_none());
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if first_pull(mid).is_some() {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let (first_lift, first) = (lo, first_pull(hi).unwrap());
+    // The three left: a second lift, or the tip over their hull.
+    let rest: Vec<usize> = (0..4).filter(|&i| i != first).collect();
+    let inside = (centres[rest[0]] + centres[rest[1]] + centres[rest[2]]) / 3.0;
+    let second_lift = rest
         .iter()
-        .flatten()
-        .filter_map(|e| match e.kind {
-            EventKind::Lift(i) => Some(i),
-            _ => None,
+        .map(|&k| {
+            let o: Vec<usize> = rest.iter().copied().filter(|&j| j != k).collect();
+            (
+                crossing(
+                    cg,
+                    &path,
+                    first_lift,
+                    [centres[o[0]], centres[o[1]]],
+                    centres[k],
+                ),
+                k,
+            )
         })
+        .min_by(|x, y| x.0.total_cmp(&y.0))
+        .unwrap();
+    let ends: Vec<DVec2> = rest
+        .iter()
+        .flat_map(|&i| [st.contacts[i].a, st.contacts[i].b])
         .collect();
+    let mut tip = f64::INFINITY;
+    for i in 0..ends.len() {
+        for j in 0..ends.len() {
+            let (a, b) = (ends[i], ends[j]);
+            if (b - a).length() < 1e-9 {
+                continue;
+            }
+            // A hull edge: every end on one side.
+            let sides: Vec<f64> = ends.iter().map(|&q| (b - a).perp_dot(q - a)).collect();
+            if sides.iter().all(|&x| x >= -1e-12) {
+                tip = tip.min(crossing(cg, &path, first_lift, [a, b], inside));
+            }
+        }
+    }
+    let r = tilt(&v, &ContactSpec::defaults(&v), h, None).unwrap();
+    let events: Vec<_> = r.overturn.events().iter().flatten().copied().collect();
+    let lift = events
+        .iter()
+        .find(|e| matches!(e.kind, EventKind::Lift(_)))
+        .expect("a wheel lifts");
+    assert_eq!(
+        lift.kind,
+        EventKind::Lift(first),
+        "first lift at {}",
+        deg(first_lift)
+    );
+    assert!(
+        (lift.angle_rad - first_lift).abs() < 0.01f64.to_radians(),
+        "first lift {} vs {}",
+        deg(lift.angle_rad),
+        deg(first_lift)
+    );
     let loss = r.overturn.loss().unwrap();
-    assert_eq!(loss.kind, EventKind::RollsAway, "{:?}", r.overturn.events());
-    assert_eq!(lifts.first(), Some(&3), "front right first: {lifts:?}");
-    // Just before it rolls, both right wheels are off the ground.
-    assert_eq!(loss.loaded, [true, false, true, false]);
+    let other_axle = second_lift.1 / 2 != first / 2;
+    if second_lift.0 < tip && other_axle {
+        assert_eq!(
+            loss.kind,
+            EventKind::RollsAway,
+            "second lift {} of {} before the hull {}; {:?}",
+            deg(second_lift.0),
+            second_lift.1,
+            deg(tip),
+            events
+                .iter()
+                .map(|e| (e.kind, deg(e.angle_rad)))
+                .collect::<Vec<_>>()
+        );
+        assert!((loss.angle_rad - second_lift.0).abs() < 0.01f64.to_radians());
+    } else {
+        assert_eq!(
+            loss.kind,
+            EventKind::Tip,
+            "second lift {} of {}, hull {}; {:?}",
+            deg(second_lift.0),
+            second_lift.1,
+            deg(tip),
+            events
+                .iter()
+                .map(|e| (e.kind, deg(e.angle_rad)))
+                .collect::<Vec<_>>()
+        );
+        let want = if second_lift.0 < tip {
+            second_lift.0
+        } else {
+            tip
+        };
+        assert!(
+            (loss.angle_rad - want).abs() < 0.01f64.to_radians(),
+            "tip {} vs {} (hull {}, second lift {} of tyre {})",
+            deg(loss.angle_rad),
+            deg(want),
+            deg(tip),
+            deg(second_lift.0),
+            second_lift.1
+        );
+    }
     let braked = core_tip_rad(&v, &ContactSpec::braked(), h);
-    let want = static_overturn(&v.stance_straight(), h).unwrap().angle_rad;
+    let want = static_overturn(&st, h).unwrap().angle_rad;
     assert!((braked - want).abs() < ANGLE_TOL);
     assert!(loss.angle_rad < want);
 }

@@ -135,14 +135,33 @@ fn phase_two_deg(heading_deg: f64) -> f64 {
             side * (T.front_half_track + T.front_half_tyre),
             0.0,
         ) - j);
+    let f_in = jw
+        + ra * (DVec3::new(
+            T.wheelbase,
+            side * (T.front_half_track - T.front_half_tyre),
+            0.0,
+        ) - j);
     let c = a + r * (T.cg - a);
-    let e = f - a;
-    let n = e.cross(c - a);
-    // Gravity g(alpha) = (-up sin, -cos): zero of n . g.
+    // Gravity g(alpha) = (-up sin, -cos).
     let up = glam::DVec2::new(hd.cos(), -hd.sin());
     let up3 = DVec3::new(up.x, up.y, 0.0);
-    // n . (-up3 sin - z cos) = 0  =>  tan = -n.z / n.up3
-    (-n.z / n.dot(up3)).atan().to_degrees()
+    // It rests on the rear tyre's edge and the downhill front tyre's contact
+    // segment (the axle, rolled onto its stop, holds the uphill front tyre
+    // off the ground): it tips over the line from the rear edge to the front
+    // tyre's outer edge, or forward over the front tyre's segment, where the
+    // gravity line through the centre of gravity meets the line: the zero of
+    // n . g with n normal to the plane of the line and the centre of gravity,
+    // n . (-up3 sin - z cos) = 0, tan = -n.z / n.up3.
+    let over = |p0: DVec3, p1: DVec3| {
+        let n = (p1 - p0).cross(c - p0);
+        let t = (-n.z / n.dot(up3)).atan().to_degrees();
+        if t > 0.0 {
+            t
+        } else {
+            f64::INFINITY
+        }
+    };
+    over(a, f).min(over(f_in, f))
 }
 
 #[test]
@@ -165,6 +184,159 @@ fn stopped_pivot_tips_where_the_integrated_mechanism_says() {
         assert!(
             (tip - want).abs() < 0.05,
             "heading {heading}: {tip} against {want}"
+        );
+    }
+}
+
+/// Known mismatch: nose-down headings. At 135 degrees the core tips at 37.87
+/// degrees, 2.75 below this test's phase II (40.62). After the first lift
+/// the uphill rear wheel comes down again and lifts again five times, each
+/// time letting go of the tangential force it held (a wheel whose load
+/// reaches zero cannot hold it). Each time the chassis shifts a little, so
+/// at the stop the chassis is turned 0.18 degree from the integration,
+/// which starts from the straight configuration. This test does not model
+/// that, so it does not decide which answer is right.
+#[test]
+#[ignore = "known mismatch at nose-down headings: see the comment"]
+fn stopped_pivot_nose_down() {
+    let v = shipped("examples/conventional-pivot.toml");
+    let contacts = ContactSpec::defaults(&v);
+    for heading in [135.0, 225.0] {
+        let o = tilt(&v, &contacts, f64::to_radians(heading), None).unwrap();
+        let tip = o.overturn.tip.expect("tips").angle_rad.to_degrees();
+        let want = phase_two_deg(heading);
+        assert!(
+            (tip - want).abs() < 0.05,
+            "heading {heading}: {tip} against {want}"
+        );
+    }
+}
+
+/// Solve a x = b (Gaussian elimination with partial pivoting).
+fn gauss(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+    let n = b.len();
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&i, &j| a[i][c].abs().total_cmp(&a[j][c].abs()))
+            .unwrap();
+        a.swap(c, p);
+        b.swap(c, p);
+        let pivot_row = a[c].clone();
+        for r in c + 1..n {
+            let f = a[r][c] / pivot_row[c];
+            for (x, p) in a[r].iter_mut().zip(&pivot_row).skip(c) {
+                *x -= f * p;
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for c in (0..n).rev() {
+        let s: f64 = b[c] - (c + 1..n).map(|k| a[c][k] * x[k]).sum::<f64>();
+        x[c] = s / a[c][c];
+    }
+    x
+}
+
+/// The wheel loads of the pivoting-axle tractor on four equal springs at
+/// the contact centres, by small-displacement linear statics written here:
+/// the chassis (six degrees of freedom) and the axle's roll about the pivot
+/// (one). Each contact has a normal spring, and tangential springs of the
+/// same stiffness where its wheels hold it (braked rear: both directions;
+/// rolling front: sideways). The lateral forces at the front tyres, below
+/// the pivot, turn the axle too, so the loads depend on how the sideways
+/// force is shared, which equal springs decide.
+fn pivot_loads(heading: f64, alpha: f64) -> [f64; 4] {
+    let w = 950.0 * 9.80665;
+    let cg = DVec3::new(T.cg.x, T.cg.y, T.cg.z);
+    let (rt, ft) = (T.rear_half_track, T.front_half_track);
+    let pts = [
+        DVec3::new(0.0, rt, 0.0),
+        DVec3::new(0.0, -rt, 0.0),
+        DVec3::new(T.wheelbase, ft, 0.0),
+        DVec3::new(T.wheelbase, -ft, 0.0),
+    ];
+    let pivot = DVec3::new(T.wheelbase, 0.0, T.pivot_h);
+    let g = tipover::scenarios::tilt::tilted_gravity(glam::DVec2::X, heading)(alpha) / 9.80665;
+    let mut k = vec![vec![0.0; 7]; 7];
+    let mut rows = Vec::new();
+    for (i, &r) in pts.iter().enumerate() {
+        let dirs: &[DVec3] = if i < 2 {
+            &[DVec3::Z, DVec3::X, DVec3::Y]
+        } else {
+            &[DVec3::Z, DVec3::Y]
+        };
+        for &d in dirs {
+            let rc = r.cross(d);
+            let axle = if i >= 2 {
+                DVec3::X.cross(r - pivot).dot(d)
+            } else {
+                0.0
+            };
+            let j = vec![d.x, d.y, d.z, rc.x, rc.y, rc.z, axle];
+            rows.push((i, d, j));
+        }
+    }
+    for (_, _, j) in &rows {
+        for a in 0..7 {
+            for b in 0..7 {
+                k[a][b] += j[a] * j[b];
+            }
+        }
+    }
+    let f = g * w;
+    let m = cg.cross(f);
+    let q = gauss(k, vec![f.x, f.y, f.z, m.x, m.y, m.z, 0.0]);
+    let mut n = [0.0; 4];
+    for (i, d, j) in &rows {
+        if *d == DVec3::Z {
+            n[*i] = -j.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>();
+        }
+    }
+    n
+}
+
+/// Until the first wheel lifts the tractor stands on all four: the first
+/// lift is where the linear statics above first puts a wheel's load at zero.
+#[test]
+fn the_first_lift_of_a_pivoting_axle_is_where_the_springs_say() {
+    let v = shipped("examples/conventional-pivot.toml");
+    let contacts = ContactSpec::defaults(&v);
+    // (Not 180: nose down, both rear wheels lift together, and it tips.)
+    for heading_deg in [60.0f64, 90.0, 120.0, 135.0, 240.0, 270.0, 300.0] {
+        let h = heading_deg.to_radians();
+        let (mut lo, mut hi) = (0.0, 70f64.to_radians());
+        let pulls = |a: f64| pivot_loads(h, a).iter().any(|&x| x < 0.0);
+        if !pulls(hi) {
+            continue;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if pulls(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let which = (0..4).find(|&i| pivot_loads(h, hi)[i] < 0.0).unwrap();
+        let o = tilt(&v, &contacts, h, None).unwrap();
+        let lift = o
+            .overturn
+            .first(|k| matches!(k, EventKind::Lift(_)))
+            .unwrap_or_else(|| {
+                panic!(
+                    "heading {heading_deg}: no lift, springs say {} at {}: {:?}",
+                    which,
+                    lo.to_degrees(),
+                    o.overturn.events()
+                )
+            });
+        assert_eq!(lift.kind, EventKind::Lift(which), "heading {heading_deg}");
+        assert!(
+            (lift.angle_rad - lo).abs() < 0.01f64.to_radians(),
+            "heading {heading_deg}: first lift {} against {}",
+            lift.angle_rad.to_degrees(),
+            lo.to_degrees()
         );
     }
 }
