@@ -7,6 +7,7 @@ mod core;
 mod finite_results;
 mod golden;
 mod input_limits;
+mod joint_statics;
 mod pivot_phase;
 mod properties;
 mod tanks;
