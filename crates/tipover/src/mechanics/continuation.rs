@@ -125,7 +125,7 @@ pub enum OverturnError {
 }
 
 /// Most events recorded.
-pub const MAX_EVENTS: usize = 12;
+pub const MAX_EVENTS: usize = 24;
 /// Tilt step of the continuation, rad (one degree).
 pub const TILT_STEP_RAD: f64 = core::f64::consts::PI / 180.0;
 /// The tilt is raised to this, rad (89 degrees).
@@ -133,6 +133,9 @@ pub const MAX_TILT_RAD: f64 = 89.0 * core::f64::consts::PI / 180.0;
 /// A step that moves the vehicle more than this (rad, or vehicle lengths)
 /// is retried halved, down to [`RETRY_STEP_RAD`].
 const MOTION_PER_STEP: f64 = 0.005;
+/// A tyre whose radial force is below this fraction of the weight is at
+/// its spring's free length (for letting go of its grip at a loss).
+const FREE_LENGTH: f64 = 1e-4;
 /// A fall onto a stop is led through in joint steps of this, rad.
 const LEAD_STEP_RAD: f64 = 0.25 * core::f64::consts::PI / 180.0;
 /// A failed step is retried halved down to this before the loss of
@@ -237,6 +240,36 @@ fn jumped(
         });
     }
     Ok(eq)
+}
+
+/// The equilibrium under `g` from `from` with the grip of every tyre at its
+/// spring's free length let go, if that is a neighbouring one. A tyre is at
+/// its free length when its radial force is below [`FREE_LENGTH`] of the
+/// weight and a tenth of its load.
+fn regrip<G: Ground + ?Sized>(
+    model: &Model,
+    solver: &Solver<'_, G>,
+    from: &State,
+    from_eq: &Equilibrium,
+    g: glam::DVec3,
+) -> Option<(State, Equilibrium)> {
+    let w = model.mass_kg * g.length();
+    let mut st = *from;
+    let mut any = false;
+    for i in 0..4 {
+        // At its free length the spring carries almost none of the tyre's
+        // load: the sideways grip, through the spring's tilted axis, does.
+        let free =
+            from_eq.radial_n[i] < FREE_LENGTH * w && from_eq.radial_n[i] < 0.1 * from_eq.loads_n[i];
+        if !from_eq.lifted[i] && free && st.release(i) {
+            any = true;
+        }
+    }
+    if !any {
+        return None;
+    }
+    let eq = jumped(solver.solve(&mut st, g), from_eq, model).ok()?;
+    Some((st, eq))
 }
 
 /// The equilibrium that a fall from `from` reaches under `g` when a
@@ -345,10 +378,14 @@ pub fn overturn<G: Ground + ?Sized>(
         tip: None,
         rolls_away: false,
     };
+    // Events past the most kept are dropped, except the loss of
+    // equilibrium, which takes the last place.
     let push = |out: &mut Overturn, e: Event| {
         if out.count < MAX_EVENTS {
             out.events[out.count] = Some(e);
             out.count += 1;
+        } else if matches!(e.kind, EventKind::Tip | EventKind::RollsAway) {
+            out.events[MAX_EVENTS - 1] = Some(e);
         }
     };
     let demand = |eq: &Equilibrium, a: f64| friction_demand(model, eq, path.gravity_m_s2(a));
@@ -483,6 +520,37 @@ pub fn overturn<G: Ground + ?Sized>(
                     {
                         last = (rolls_away, turned_rad);
                     }
+                }
+                // A tyre at its spring's free length may hold the vehicle by
+                // its sideways grip alone (through the spring's tilted axis)
+                // until that fails: let it go, and the vehicle may stand on
+                // (the tyre comes down again without the force it held).
+                if let Some((st, eq)) = regrip(model, solver, &ls, &leq, path.gravity_m_s2(h)) {
+                    for i in 0..4 {
+                        if !leq.lifted[i] && (eq.lifted[i] || eq.released[i]) {
+                            push(
+                                &mut out,
+                                Event {
+                                    kind: EventKind::Lift(i),
+                                    angle_rad: 0.5 * (l + h),
+                                    loaded: leq.lifted.map(|x| !x),
+                                    joint_rad: leq.joint_rad,
+                                    part: RollPart::Whole,
+                                    state: ls,
+                                },
+                            );
+                        }
+                    }
+                    on_step(h, &eq);
+                    lo = h;
+                    lo_state = st;
+                    lo_eq = eq;
+                    step = TILT_STEP_RAD;
+                    a = (lo + step).min(MAX_TILT_RAD.max(lo));
+                    if lo >= MAX_TILT_RAD {
+                        break;
+                    }
+                    continue;
                 }
                 // A fall that a joint's stop catches (a pivoting axle's
                 // chassis rolling onto its stop once a tyre tips onto its

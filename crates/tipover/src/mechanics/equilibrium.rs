@@ -88,6 +88,11 @@ impl State {
         self.anchors.cop[i]
     }
 
+    /// Let tyre `i` go of its grip; true if it held one.
+    pub(crate) fn release(&mut self, i: usize) -> bool {
+        self.anchors.tyres[i].take().is_some()
+    }
+
     /// The reference configuration, nothing touched yet.
     pub const REFERENCE: State = State {
         config: Config::REFERENCE,
@@ -109,6 +114,8 @@ pub struct Equilibrium {
     pub tangential_n: [DVec3; 4],
     /// Spring compression per end, m.
     pub compression_m: [[f64; 2]; 4],
+    /// Each tyre's radial spring force (along the wheel's vertical axis), N.
+    pub radial_n: [f64; 4],
     /// Which tyres carry no load.
     pub lifted: [bool; 4],
     /// Which tyres let go of their grip on the way here, their load having
@@ -702,7 +709,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     /// Touching contacts get anchors where they are; lifted ones lose them;
     /// rolling anchors roll along with their wheel (the rolling condition is
     /// on velocities, so it is integrated step by step).
-    fn update_anchors(&self, state: &mut State, follow: bool, settled_cop: bool, release: bool) {
+    fn update_anchors(&self, state: &mut State, follow: bool, settled_cop: bool) {
         let m = self.model;
         let c = state.config;
         // Each tyre's centre of pressure moved along since its anchors were
@@ -723,10 +730,8 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             if comp[0] <= -self.ramp_m[i] && comp[1] <= -self.ramp_m[i] {
                 // Lifted. A search's step may lift a loaded tyre on its way:
                 // it keeps its grip for when it comes down again within the
-                // search, and lets go once the search ends with it lifted.
-                if release {
-                    state.anchors.tyres[i] = None;
-                }
+                // search, and lets go once the search ends with it lifted
+                // (`release_lifted`).
                 continue;
             }
             touching[i] = true;
@@ -836,7 +841,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         let mut released = [false; 4];
         let mut best = (f64::INFINITY, 0usize);
         for iter in 0..MAX_ITERATIONS {
-            self.update_anchors(state, follow, iter >= COP_SETTLE_ITERATIONS, false);
+            self.update_anchors(state, follow, iter >= COP_SETTLE_ITERATIONS);
             let (e, q, detail) = self.eval(state, g)?;
             let grad = self.scaled_gradient(&q);
             let gmax = grad.iter().fold(0.0f64, |a, x| a.max(x.abs()));
@@ -924,6 +929,17 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     *x *= limit / norm;
                 }
             }
+            // A step does not carry a pressing contact off the ground in one
+            // go: near a tip the soft direction's Newton step is long, and
+            // a fall past a lift lowers the energy too, so the line search
+            // would take it. The step stops where the first such end
+            // reaches the ground; the next one goes on from there.
+            let fraction = self.lift_fraction(state, &detail, &step);
+            if fraction < 1.0 {
+                for x in step.iter_mut() {
+                    *x *= fraction;
+                }
+            }
             let before = state.config;
             let mut accepted = self.line_search(state, g, e, &grad, step, w * l);
             if !accepted {
@@ -960,6 +976,31 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         }
         let turned = self.turned(&start, &state.config);
         Err(self.ran_off(state, &start, turned))
+    }
+
+    /// The largest fraction (at most 1) of `step` that keeps every end now
+    /// pressing (by more than its onset) from leaving the ground, the ends'
+    /// compressions taken as linear along the step.
+    fn lift_fraction(&self, state: &State, detail: &Detail, step: &Vec7) -> f64 {
+        let m = self.model;
+        let trial = self.apply(&state.config, step);
+        let mut fraction = 1.0f64;
+        for i in 0..4 {
+            let zb = body_rotation(m, &trial, m.tyres[i].body).z_axis;
+            for e in 0..2 {
+                let now = detail.compression_m[i][e];
+                if detail.spring_n[i][e] <= 0.0 || now <= self.ramp_m[i] {
+                    continue;
+                }
+                let Ok(g) = self.end_geom(&trial, i, e, zb) else {
+                    continue;
+                };
+                if g.s < 0.0 {
+                    fraction = fraction.min(now / (now - g.s));
+                }
+            }
+        }
+        fraction
     }
 
     /// Backtracking along `step` from `state` (energy `e`, gradient `grad`);
@@ -1029,22 +1070,27 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         }
     }
 
+    /// True when tyre `i` touches the ground at `c` (an end lifted by less
+    /// than the spring's onset still touches, so that rounding in a Newton
+    /// step does not let a loaded contact go).
+    fn touching(&self, c: &Config, i: usize) -> bool {
+        let zb = body_rotation(self.model, c, self.model.tyres[i].body).z_axis;
+        (0..2).any(|e| {
+            self.end_geom(c, i, e, zb)
+                .is_ok_and(|g| g.s > -self.ramp_m[i])
+        })
+    }
+
     /// Lifted tyres that still grip let go (noted in `released`); true if
     /// one did.
     fn release_lifted(&self, state: &mut State, released: &mut [bool; 4]) -> bool {
-        let m = self.model;
         let c0 = state.config;
         let mut any = false;
         for i in 0..4 {
             if state.anchors.tyres[i].is_none() {
                 continue;
             }
-            let zb = body_rotation(m, &c0, m.tyres[i].body).z_axis;
-            let lifted = (0..2).all(|e| {
-                self.end_geom(&c0, i, e, zb)
-                    .map_or(true, |g| g.s <= -self.ramp_m[i])
-            });
-            if lifted {
+            if !self.touching(&c0, i) {
                 state.anchors.tyres[i] = None;
                 released[i] = true;
                 any = true;
@@ -1091,6 +1137,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             end_loads_n: d.end_loads_n,
             tangential_n: d.tangential_n,
             compression_m: d.compression_m,
+            radial_n: core::array::from_fn(|i| d.spring_n[i][0] + d.spring_n[i][1]),
             lifted,
             released,
             joint_rad,

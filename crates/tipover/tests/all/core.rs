@@ -638,3 +638,89 @@ fn open_differentials_hold_it_while_a_wheel_of_each_axle_is_down() {
     assert!((braked - want).abs() < ANGLE_TOL);
     assert!(loss.angle_rad < want);
 }
+
+/// Soft tyres on a pure side slope, against a closed form written here for
+/// a tractor symmetric fore and aft (equal tracks and tyres, the centre of
+/// gravity midway), so that the problem is plane. It tips as its uphill
+/// wheels lift (a rigid body on one edge has no other equilibrium). At that
+/// moment:
+/// - the downhill tyres bear on their outer edges, half the track plus half
+///   a tyre, a, from the centre line;
+/// - their springs (2k for the pair) carry the ground force's component
+///   along the body's vertical axis, W cos(alpha + phi), less what the
+///   uphill pair's sideways force adds to it (T_u sin phi);
+/// - the uphill pair touches with its inner edges at its free length, so
+///   the body is turned relative to the ground by tan(phi) = c / t, the
+///   downhill compression over the track;
+/// - the downhill contact point is c - P above the body's reference ground
+///   plane (P the level compression, W / 4k).
+///
+/// The gravity line through the centre of gravity then meets the contact:
+/// alpha = atan(a / (h - c + P)) - phi, solved by fixed-point iteration.
+/// The uphill tyres let go of their sideways force once their springs reach
+/// their free length (they could hold the vehicle through the spring's
+/// tilted axis alone otherwise), so T_u = 0 at the tip; the test also
+/// reports the equal share, T_u = W sin(alpha) / 2, to show the difference.
+#[test]
+fn soft_tyres_tip_where_the_deflected_geometry_says() {
+    let (w_kg, h, t, p) = (950.0, 0.6, 0.8, 0.2);
+    let spec = ConventionalSpec {
+        mass_kg: w_kg,
+        wheelbase_m: 1.2,
+        max_steer_rad: 45f64.to_radians(),
+        cg: tipover::vehicle::CgSpec {
+            forward_m: 0.6,
+            left_m: 0.0,
+            height_m: h,
+        },
+        front_axle: tipover::vehicle::FrontAxleSpec {
+            track_m: t,
+            tyre_width_m: p,
+            kingpin_offset_m: 0.0,
+            pivot: None,
+        },
+        rear_axle: tipover::vehicle::AxleSpec {
+            track_m: t,
+            tyre_width_m: p,
+        },
+    };
+    let v = Vehicle::conventional(spec).unwrap();
+    let w = w_kg * G;
+    let a = t / 2.0 + p / 2.0;
+    for k in [2e5, 1e6] {
+        let closed = |share: f64| {
+            let p0 = w / (4.0 * k);
+            let mut alpha: f64 = (a / h).atan();
+            for _ in 0..200 {
+                let mut phi = 0.0f64;
+                for _ in 0..50 {
+                    let tu = share * w * alpha.sin() / 2.0;
+                    let spring = w * alpha.cos() * phi.cos() - (w * alpha.sin() - tu) * phi.sin();
+                    phi = (spring / (2.0 * k) / t).atan();
+                }
+                let c = t * phi.tan();
+                alpha = (a / (h - c + p0)).atan() - phi;
+            }
+            alpha
+        };
+        let contacts = ContactSpec {
+            stiffness_n_m: [Some(k); 4],
+            ..ContactSpec::braked()
+        };
+        let got = continuation_tip(&v, &contacts, FRAC_PI_2);
+        let (shared, none) = (closed(1.0), closed(0.0));
+        eprintln!(
+            "k {k}: core {:.4}, closed form {:.4} (uphill sideways force shared) / {:.4} (none); rigid {:.4}",
+            deg(got),
+            deg(shared),
+            deg(none),
+            deg((a / h).atan())
+        );
+        assert!(
+            (got - none).abs() < 0.01f64.to_radians(),
+            "k {k}: core {} against {}",
+            deg(got),
+            deg(none)
+        );
+    }
+}
