@@ -12,7 +12,7 @@ fn table4(bencher: divan::Bencher) {
     let articulated = tipover_bench::articulated();
     let conventional = tipover_bench::conventional();
     bencher.bench_local(|| {
-        black_box(tipover::mazzetto2013::table4(
+        black_box(tipover::publication::mazzetto2013::table4(
             black_box(&articulated),
             black_box(&conventional),
         ))
@@ -25,6 +25,6 @@ fn table4_with_parsing(bencher: divan::Bencher) {
     bencher.bench_local(|| {
         let a = tipover_bench::articulated();
         let c = tipover_bench::conventional();
-        black_box(tipover::mazzetto2013::table4(&a, &c))
+        black_box(tipover::publication::mazzetto2013::table4(&a, &c))
     });
 }

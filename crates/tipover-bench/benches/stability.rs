@@ -2,8 +2,8 @@
 //! polygon, indices and margins. Run: `cargo bench -p tipover-bench --bench stability`.
 
 use divan::black_box;
-use tipover::circle::CircleSetup;
-use tipover::paper_index::PaperSetup;
+use tipover::publication::paper_index::PaperSetup;
+use tipover::scenarios::circle::CircleSetup;
 
 fn main() {
     divan::main();
@@ -48,7 +48,7 @@ fn physical_from_scratch(bencher: divan::Bencher, tractor: &str) {
     bencher.bench_local(|| {
         phi += 0.01;
         let stance = setup.stance_at(black_box(phi)).unwrap();
-        let s = tipover::stability::evaluate(&stance, black_box(gravity)).unwrap();
+        let s = tipover::measures::stability::evaluate(&stance, black_box(gravity)).unwrap();
         black_box((
             s.si_roll,
             s.si_pitch,
@@ -64,9 +64,11 @@ fn support_polygon(bencher: divan::Bencher) {
     let setup = CircleSetup::new(&tipover_bench::conventional(), 5.0).unwrap();
     let stance = setup.stance_at(1.0).unwrap();
     bencher.bench_local(|| {
-        black_box(tipover::support_polygon::SupportPolygon::from_contacts(
-            black_box(&stance.contacts),
-        ))
+        black_box(
+            tipover::geometry::support_polygon::SupportPolygon::from_contacts(black_box(
+                &stance.contacts,
+            )),
+        )
     });
 }
 
@@ -88,6 +90,9 @@ fn static_overturn(bencher: divan::Bencher) {
     let mut h = 0.0f64;
     bencher.bench_local(|| {
         h += 0.01;
-        black_box(tipover::overturn::static_overturn(&stance, black_box(h)))
+        black_box(tipover::measures::overturn::static_overturn(
+            &stance,
+            black_box(h),
+        ))
     });
 }

@@ -5,8 +5,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use tipover::stance::Stance;
-use tipover::support_polygon::SupportPolygon;
+use tipover::geometry::support_polygon::SupportPolygon;
+use tipover::vehicle::stance::Stance;
 use tipover::DVec2;
 
 use crate::colour::si_colour;

@@ -7,8 +7,8 @@
 
 use std::f64::consts::PI;
 
-use tipover::circle::CircleSetup;
-use tipover::overturn::{map_minima, static_overturn};
+use tipover::measures::overturn::{map_minima, static_overturn};
+use tipover::scenarios::circle::CircleSetup;
 use tipover::vehicle::Vehicle;
 use tipover_plot::{
     contour_lines, render_png, render_svg, CircleGrid, Heatmap, MapSeries, PhiCurves, PlotError,

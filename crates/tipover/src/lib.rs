@@ -8,14 +8,15 @@
 //! and percent appear only at the edges (the CLI, files, plots). The model and
 //! its conventions are written down in `SPEC.md` and `ARCHITECTURE.md`.
 //!
-//! The evaluation path ([`stability::evaluate`], [`circle::CircleSetup`],
-//! [`paper_index::PaperSetup`]) allocates nothing and never panics on user
+//! The evaluation path ([`measures::stability::evaluate`],
+//! [`scenarios::circle::CircleSetup`],
+//! [`publication::paper_index::PaperSetup`]) allocates nothing and never panics on user
 //! input. Without the default `std` feature the crate is `no_std` and takes its
 //! maths from `libm`.
 //!
 //! ```
 //! use tipover::vehicle::{AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, Vehicle};
-//! use tipover::overturn::static_overturn;
+//! use tipover::measures::overturn::static_overturn;
 //!
 //! // Is a 1.2 m-track tractor with its centre of gravity 0.7 m high stable on a
 //! // 20 degree cross-slope?
@@ -39,22 +40,18 @@
 #![deny(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
-pub mod circle;
-pub mod energy;
+// Layers, each using only those above it: geometry; ground; vehicle;
+// mechanics (the statics core); measures; scenarios; publication and
+// monitor; file (vehicle files).
 #[cfg(feature = "file")]
 pub mod file;
+pub mod geometry;
 pub mod ground;
-mod math;
-pub mod mazzetto2013;
 pub mod measures;
 pub mod mechanics;
 pub mod monitor;
-pub mod overturn;
-pub mod paper_index;
+pub mod publication;
 pub mod scenarios;
-pub mod stability;
-pub mod stance;
-pub mod support_polygon;
 pub mod vehicle;
 
 pub use glam::{DVec2, DVec3};

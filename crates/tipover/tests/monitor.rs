@@ -1,8 +1,8 @@
 //! Replays of synthetic IMU traces through the monitor, against known truth,
 //! and fault injection.
 
-use tipover::circle::CircleSetup;
 use tipover::file::parse_vehicle;
+use tipover::measures::overturn::static_overturn;
 use tipover::monitor::synth::{
     BumpDrive, CircleDrive, Scenario, SensorModel, Side, TiltTable, Trace, TracePoint,
 };
@@ -10,7 +10,7 @@ use tipover::monitor::{
     Cause, Channel, Fault, Level, Monitor, MonitorConfig, Output, Reason, Sample, SensorMounting,
     SensorRange,
 };
-use tipover::overturn::static_overturn;
+use tipover::scenarios::circle::CircleSetup;
 use tipover::vehicle::Vehicle;
 use tipover::{DVec3, STANDARD_GRAVITY_M_S2};
 
@@ -963,7 +963,7 @@ fn a_jointed_vehicle_is_monitored_on_the_statics_core() {
     .unwrap()
     .evaluate(g)
     .unwrap();
-    let rigid = tipover::stability::evaluate(&vehicle.stance_straight(), g).unwrap();
+    let rigid = tipover::measures::stability::evaluate(&vehicle.stance_straight(), g).unwrap();
     assert!(
         (si - core.si_roll).abs() < 1.0,
         "monitor {si} vs core {}",

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
-use tipover::circle::{CircleSetup, Motion};
-use tipover::paper_index::PaperSetup;
-use tipover::stability::{EdgeSide, Stability, SupportPhase};
+use tipover::measures::stability::{EdgeSide, Stability, SupportPhase};
+use tipover::publication::paper_index::PaperSetup;
+use tipover::scenarios::circle::{CircleSetup, Motion};
 use tipover::vehicle::{Steering, Vehicle};
 
 use crate::output::{self, num, round};

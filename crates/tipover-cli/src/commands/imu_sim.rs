@@ -5,11 +5,11 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
+use tipover::measures::overturn::static_overturn;
 use tipover::monitor::synth::{
     BumpDrive, CircleDrive, Scenario, SensorModel, Side, TiltTable, Trace,
 };
 use tipover::monitor::{IndexReading, SensorMounting};
-use tipover::overturn::static_overturn;
 use tipover::DVec3;
 
 use crate::output;

@@ -4,7 +4,7 @@ use std::io::Write;
 
 use anyhow::{Context, Result};
 use serde::Serialize;
-use tipover::mazzetto2013::{self, Table4Cell};
+use tipover::publication::mazzetto2013::{self, Table4Cell};
 
 use tipover_plot::{PublishedPoint, Size};
 

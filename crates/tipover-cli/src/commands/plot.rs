@@ -4,11 +4,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use tipover::circle::CircleSetup;
+use tipover::measures::overturn::MapMinima;
+use tipover::measures::stability::Stability;
 use tipover::mechanics::ContactSpec;
-use tipover::overturn::MapMinima;
-use tipover::paper_index::PaperSetup;
-use tipover::stability::Stability;
+use tipover::publication::paper_index::PaperSetup;
+use tipover::scenarios::circle::CircleSetup;
 use tipover::vehicle::Vehicle;
 use tipover_plot::{
     render_png, render_svg, CircleGrid, Figure, Heatmap, MapSeries, PhiCurves, PublishedPoint,

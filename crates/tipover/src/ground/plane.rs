@@ -7,7 +7,7 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::math::unit;
+use crate::geometry::math::unit;
 use crate::STANDARD_GRAVITY_M_S2;
 
 /// A plane of constant slope.

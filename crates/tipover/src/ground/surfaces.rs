@@ -4,7 +4,7 @@
 use glam::{DVec2, DVec3};
 
 use super::Ground;
-use crate::math::sqrt;
+use crate::geometry::math::sqrt;
 
 /// The plane z = 0 of its own frame. A sloped plane is this plane under a
 /// tilted gravity.
@@ -85,7 +85,7 @@ impl Platform {
     fn quadrant(&self, xy: DVec2) -> usize {
         let d = xy - self.centre_m;
         let ahead = d.dot(self.forward) >= 0.0;
-        let left = crate::math::cross(self.forward, d) >= 0.0;
+        let left = crate::geometry::math::cross(self.forward, d) >= 0.0;
         match (ahead, left) {
             (false, true) => 0,
             (false, false) => 1,

@@ -9,13 +9,13 @@ use glam::{DVec2, DVec3};
 
 use super::loads::{LoadError, WheelLoads};
 use super::modes::modes;
-use crate::energy::EnergyMargin;
 use crate::ground::Flat;
+use crate::measures::energy::EnergyMargin;
+use crate::measures::stability::{Stability, StabilityError, Support, SupportPhase};
 use crate::mechanics::equilibrium::State;
 use crate::mechanics::kinematics::joint_held_by_friction;
 use crate::mechanics::{ContactSpec, Equilibrium, EquilibriumError, Model, ModelError, Solver};
-use crate::stability::{Stability, StabilityError, Support, SupportPhase};
-use crate::stance::Stance;
+use crate::vehicle::stance::Stance;
 use crate::vehicle::{Steering, Vehicle};
 
 /// A vehicle ready to be evaluated many times (a sweep, a monitor).
@@ -55,7 +55,7 @@ impl Evaluator {
     ) -> Result<Self, EvaluatorError> {
         let model = Model::new(vehicle, steering, contacts)?;
         let stance = vehicle
-            .stance(crate::stance::Pose::ORIGIN, steering)
+            .stance(crate::vehicle::stance::Pose::ORIGIN, steering)
             .map_err(ModelError::from)?;
         let rigid = if model.is_rigid_body() {
             Some(Support::new(&stance)?)
@@ -138,9 +138,9 @@ impl Evaluator {
             (false, _) => SupportPhase::Rigid,
             (true, 0) => SupportPhase::AxleFree,
             (true, s) => SupportPhase::AxleAtStop(if s > 0 {
-                crate::stability::EdgeSide::Right
+                crate::measures::stability::EdgeSide::Right
             } else {
-                crate::stability::EdgeSide::Left
+                crate::measures::stability::EdgeSide::Left
             }),
         };
         Ok(Stability::from_parts(

@@ -22,11 +22,12 @@
 
 use glam::{DMat3, DVec3};
 
+use crate::measures::stability::EdgeSide;
+use crate::mechanics::continuation::RollPart;
 use crate::mechanics::equilibrium::{body_rotation, world, Equilibrium};
 use crate::mechanics::kinematics::{add_contact, add_differential, row, NULL_TOL};
 use crate::mechanics::linalg::{add_outer, dot, null_space, Mat7, Vec7, N};
 use crate::mechanics::model::{Model, Wheels};
-use crate::stability::{EdgeSide, RollPart};
 
 /// One tipping mode's measures.
 #[derive(Clone, Copy, Debug, PartialEq)]

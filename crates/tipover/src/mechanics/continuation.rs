@@ -7,7 +7,7 @@
 //! joint). Each step starts from the configuration the last one reached,
 //! and a step that moves the vehicle far or loses the equilibrium is
 //! retried halved, so that the path is followed. A fall that a joint's stop
-//! catches is led through in joint steps ([`catch_on_stop`]), and the
+//! catches is led through in joint steps (`catch_on_stop`), and the
 //! vehicle goes on from the stop. A wheel lifts where its load reaches
 //! zero; it lets go of the tangential force it held, so it may come down
 //! again a little further on.
@@ -17,7 +17,29 @@ use glam::DVec3;
 use super::equilibrium::{Equilibrium, EquilibriumError, Solver, State};
 use super::model::{Model, Wheels};
 use crate::ground::Ground;
-use crate::stability::RollPart;
+
+/// Which part of the vehicle an index refers to (SPEC section 9: with a roll
+/// joint each part tips about its own axes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RollPart {
+    /// The whole vehicle.
+    Whole,
+    /// The part on the rear wheels (an articulated tractor's rear half).
+    Rear,
+    /// The part on the front wheels (an articulated tractor's front half).
+    Front,
+}
+
+impl RollPart {
+    /// Lower-case name, for tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            RollPart::Whole => "whole",
+            RollPart::Rear => "rear-half",
+            RollPart::Front => "front-half",
+        }
+    }
+}
 
 /// What happened.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -6,7 +6,7 @@
 //! - the weight (liquid settled perpendicular to the effective gravity);
 //! - each tyre's radial spring. One spring per tyre, compressed along the
 //!   wheel's vertical axis and unilateral. It carries its contact segment,
-//!   which rocks freely about its centre within a tiny play ([`tyre_law`]):
+//!   which rocks freely about its centre within a tiny play (`tyre_law`):
 //!   four tyres on a plane share the load as four springs at their contact
 //!   centres, and a tyre rolled onto its edge bears on that edge with its
 //!   whole spring. A rigid contact is the same law with a stiff penalty;

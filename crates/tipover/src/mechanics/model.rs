@@ -184,7 +184,7 @@ fn v3(p: DVec2, z: f64) -> DVec3 {
 }
 
 fn place_tank(t: &crate::vehicle::TankSpec, origin: DVec2, x: DVec2) -> PlacedTank {
-    let y = crate::math::perp(x);
+    let y = crate::geometry::math::perp(x);
     let p = origin + x * t.at.forward_m + y * t.at.left_m;
     PlacedTank {
         floor_m: v3(p, t.at.height_m),
@@ -211,7 +211,7 @@ impl Model {
             }
         }
         let steered = Steered::new(vehicle, steering)?;
-        let stance = steered.stance_in(crate::stance::Frame2 {
+        let stance = steered.stance_in(crate::vehicle::stance::Frame2 {
             origin: DVec2::ZERO,
             x: DVec2::X,
         });
@@ -248,13 +248,13 @@ impl Model {
             Vehicle::Articulated(a) => {
                 let s = a.spec();
                 let turn = match steering {
-                    Steering::Articulation { angle_rad } => crate::math::unit(angle_rad),
+                    Steering::Articulation { angle_rad } => crate::geometry::math::unit(angle_rad),
                     Steering::Wheels(_) => DVec2::X,
                 };
                 let joint_xy = DVec2::new(s.rear.joint_to_axle_m, 0.0);
                 let fx = DVec2::new(turn.x, turn.y);
                 let front_origin = joint_xy + fx * s.front.joint_to_axle_m;
-                let fy = crate::math::perp(fx);
+                let fy = crate::geometry::math::perp(fx);
                 let cg_f = front_origin + fx * s.front.cg.forward_m + fy * s.front.cg.left_m;
                 bodies[0].mass_kg = s.rear.mass_kg;
                 bodies[0].cg_m =

@@ -12,7 +12,7 @@
 
 use glam::{DQuat, DVec3, EulerRot};
 
-use crate::math::{atan2, sqrt};
+use crate::geometry::math::{atan2, sqrt};
 
 /// Roll and pitch of the body relative to the horizontal, rad (ISO 8855:
 /// roll positive lowers the right side, pitch positive lowers the nose).

@@ -86,9 +86,9 @@ pub use warning::{Cause, Level, WarningConfig, UNKNOWN_LEVEL};
 
 use glam::DVec3;
 
-use crate::math::{cos, sin, sqrt, tan};
-use crate::stability::{EdgeSide, Stability, StabilityError, Support};
-use crate::stance::Pose;
+use crate::geometry::math::{cos, sin, sqrt, tan};
+use crate::measures::stability::{EdgeSide, Stability, StabilityError, Support};
+use crate::vehicle::stance::Pose;
 use crate::vehicle::{KinematicsError, Steering, Vehicle};
 use crate::STANDARD_GRAVITY_M_S2;
 
@@ -679,7 +679,10 @@ impl Monitor {
 
     /// The indices under `g` (body frame): on the statics core for a
     /// vehicle with a joint, springs or liquid, the closed form otherwise.
-    fn evaluate_support(&self, g: DVec3) -> Result<crate::stability::Stability, StabilityError> {
+    fn evaluate_support(
+        &self,
+        g: DVec3,
+    ) -> Result<crate::measures::stability::Stability, StabilityError> {
         match &self.core {
             Some(e) => e.evaluate(g),
             None => self.support.evaluate(g),

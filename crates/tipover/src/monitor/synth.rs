@@ -14,9 +14,9 @@ use glam::{DQuat, DVec3, EulerRot};
 
 use super::attitude::Tilt;
 use super::{IndexReading, Sample, SensorMounting};
-use crate::circle::{CircleError, CircleSetup};
-use crate::stability::{StabilityError, Support};
-use crate::stance::Pose;
+use crate::measures::stability::{StabilityError, Support};
+use crate::scenarios::circle::{CircleError, CircleSetup};
+use crate::vehicle::stance::Pose;
 use crate::vehicle::{KinematicsError, Steering, Vehicle};
 use crate::STANDARD_GRAVITY_M_S2;
 

@@ -1,6 +1,7 @@
-//! Scenarios on the statics core: the stability map of a vehicle on a
-//! tilting plane ([`tilt`]) and a tilting-platform test with plates
-//! ([`platform`]). (The reference circle is [`crate::circle`].)
+//! Scenarios: the reference circle on a slope ([`circle`]), the stability
+//! map of a vehicle on a tilting plane ([`tilt`]) and a tilting-platform
+//! test with plates ([`platform`]).
 
+pub mod circle;
 pub mod platform;
 pub mod tilt;

@@ -8,15 +8,16 @@
 //!
 //! For a single rigid body on rigid contacts the tip is where the
 //! projection of the centre of gravity reaches an edge of the support
-//! polygon, in closed form ([`crate::overturn::static_overturn`]); the
+//! polygon, in closed form ([`crate::measures::overturn::static_overturn`]); the
 //! continuation finds it too, and the closed form is what is reported.
 
 use glam::{DVec2, DVec3};
 
 use crate::ground::Ground;
+use crate::measures::stability::EdgeSide;
+use crate::mechanics::continuation::RollPart;
 use crate::mechanics::continuation::{overturn, EventKind, Overturn, OverturnError};
 use crate::mechanics::{ContactSpec, Equilibrium, Model, ModelError, Solver};
-use crate::stability::{EdgeSide, RollPart};
 use crate::vehicle::Vehicle;
 
 /// One heading of the map: the events of the rising tilt and, for a tip,
@@ -119,9 +120,10 @@ pub fn tilt_on<G: Ground + ?Sized>(
     if tips && model.is_rigid_body() && ground.is_flat() {
         // The closed form of a rigid body on rigid contacts, which the
         // continuation brackets (a test holds them together).
-        if let Ok(exact) =
-            crate::overturn::static_overturn(&vehicle.stance_straight(), heading_from_uphill_rad)
-        {
+        if let Ok(exact) = crate::measures::overturn::static_overturn(
+            &vehicle.stance_straight(),
+            heading_from_uphill_rad,
+        ) {
             if (exact.angle_rad - loss.angle_rad).abs() < CLOSED_FORM_AGREEMENT_RAD {
                 loss.angle_rad = exact.angle_rad;
                 tip_side = Some(exact.edge);

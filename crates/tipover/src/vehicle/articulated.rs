@@ -11,9 +11,9 @@ use super::{
     axle, cg_height, cg_inside, coordinate, length, limit_angle, mass, stop_angle, AxleSpec,
     CgSpec, KinematicsError, PivotSpec, Problem, TankSpec, VehicleError, MAX_MASS_KG, MAX_TANKS,
 };
-use crate::math::{asin, atan, cos, sin, sqrt};
-use crate::stance::{Frame2, Pose, Stance};
-use crate::support_polygon::Segment;
+use crate::geometry::math::{asin, atan, cos, sin, sqrt};
+use crate::geometry::support_polygon::Segment;
+use crate::vehicle::stance::{Frame2, Pose, Stance};
 
 /// One half-frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -173,7 +173,7 @@ impl Articulated {
     }
 
     pub(crate) fn stance_unchecked(&self, pose: Pose, articulation_rad: f64) -> Stance {
-        self.stance_in(pose.frame(), crate::math::unit(articulation_rad))
+        self.stance_in(pose.frame(), crate::geometry::math::unit(articulation_rad))
     }
 
     /// The stance with the rear half's frame `rear` and the articulation given
@@ -286,7 +286,7 @@ mod tests {
         for seg in &st.contacts {
             let d = seg.b - seg.a;
             let to_o = centre - seg.a;
-            let sine = crate::math::cross(d, to_o) / (d.length() * to_o.length());
+            let sine = crate::geometry::math::cross(d, to_o) / (d.length() * to_o.length());
             assert!(sine.abs() < 1e-12, "sine {sine}");
         }
         // The minimum radius is where the limit is reached.

@@ -9,9 +9,9 @@ use super::{
     axle, cg_height, cg_inside, coordinate, finite, length, limit_angle, mass, stop_angle, CgSpec,
     KinematicsError, Problem, TankSpec, VehicleError, MAX_TANKS,
 };
-use crate::math::{atan, perp, tan, unit};
-use crate::stance::{Frame2, Pose, Stance};
-use crate::support_polygon::Segment;
+use crate::geometry::math::{atan, perp, tan, unit};
+use crate::geometry::support_polygon::Segment;
+use crate::vehicle::stance::{Frame2, Pose, Stance};
 
 /// An axle's wheels.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -318,7 +318,7 @@ mod tests {
             for seg in &st.contacts {
                 let d = seg.b - seg.a;
                 let to_o = centre - seg.a;
-                let sine = crate::math::cross(d, to_o) / (d.length() * to_o.length());
+                let sine = crate::geometry::math::cross(d, to_o) / (d.length() * to_o.length());
                 assert!(
                     sine.abs() < 1e-12,
                     "r = {r}: axle line misses the centre by sine {sine}"

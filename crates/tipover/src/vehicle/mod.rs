@@ -8,6 +8,7 @@
 mod added_mass;
 mod articulated;
 mod conventional;
+pub mod stance;
 mod tank;
 
 pub use added_mass::{AddedMass, AddedMassError, Body};
@@ -20,7 +21,7 @@ pub use conventional::{
     AxleSpec, Conventional, ConventionalSpec, FrontAxleSpec, PivotSpec, WheelSteer,
 };
 
-use crate::stance::{Pose, Stance};
+use crate::vehicle::stance::{Pose, Stance};
 
 /// Position of a centre of gravity in a body frame, m.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -281,7 +282,7 @@ impl Vehicle {
                 },
             });
         }
-        if crate::stability::Support::new(&v.stance_straight()).is_err() {
+        if !v.stance_straight().cg_over_support() {
             return Err(fail("straight ahead, liquid at rest"));
         }
         Ok(v)
@@ -357,13 +358,13 @@ impl Steered {
         Ok(match (vehicle, steering) {
             (Vehicle::Conventional(v), Steering::Wheels(w)) => Steered::Conventional {
                 vehicle: *v,
-                left: crate::math::unit(w.left_rad),
-                right: crate::math::unit(w.right_rad),
+                left: crate::geometry::math::unit(w.left_rad),
+                right: crate::geometry::math::unit(w.right_rad),
             },
             (Vehicle::Articulated(v), Steering::Articulation { angle_rad }) => {
                 Steered::Articulated {
                     vehicle: *v,
-                    turn: crate::math::unit(angle_rad),
+                    turn: crate::geometry::math::unit(angle_rad),
                 }
             }
             _ => return Err(KinematicsError::KindMismatch),
@@ -372,7 +373,7 @@ impl Steered {
 
     /// The stance with the (rear) body frame `frame`.
     #[inline]
-    pub(crate) fn stance_in(&self, frame: crate::stance::Frame2) -> Stance {
+    pub(crate) fn stance_in(&self, frame: crate::vehicle::stance::Frame2) -> Stance {
         match self {
             Steered::Conventional {
                 vehicle,
@@ -544,8 +545,7 @@ pub(crate) fn cg_inside(
     value: f64,
     position: &'static str,
 ) -> Result<(), VehicleError> {
-    let outside = crate::stability::Support::new(stance).is_err();
-    if outside {
+    if !stance.cg_over_support() {
         Err(VehicleError {
             field: cg_field,
             value,

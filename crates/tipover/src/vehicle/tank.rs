@@ -112,7 +112,7 @@ impl PlacedTank {
     /// The liquid's centre of gravity under the effective gravity `g`
     /// (stance frame), stance frame, m.
     pub fn liquid_cg_m(&self, g: DVec3) -> DVec3 {
-        let y = crate::math::perp(self.x);
+        let y = crate::geometry::math::perp(self.x);
         let gt = DVec3::new(g.truncate().dot(self.x), g.truncate().dot(y), g.z);
         let c = match self.shape {
             TankShape::Box => box_liquid_centroid(self.size_m, self.fill_fraction, gt),
@@ -233,7 +233,7 @@ fn cut(size: DVec3, up: DVec3, k: f64) -> (f64, DVec3) {
         let m = pts.v[..pts.n].iter().copied().sum::<DVec3>() / pts.n as f64;
         let e1 = (pts.v[0] - m).normalize_or_zero();
         let e2 = up.cross(e1);
-        let angle = |p: DVec3| crate::math::atan2((p - m).dot(e2), (p - m).dot(e1));
+        let angle = |p: DVec3| crate::geometry::math::atan2((p - m).dot(e2), (p - m).dot(e1));
         // Insertion sort by angle (at most six points).
         for i in 1..pts.n {
             let mut j = i;
@@ -342,7 +342,7 @@ fn clipped_centroid(size: DVec3, fill: f64, g: DVec3) -> DVec3 {
 /// system centre of gravity with the liquid at rest (level with the body).
 pub(crate) fn place(
     tanks: &[Option<TankSpec>; MAX_TANKS],
-    frame_of: impl Fn(Body) -> crate::stance::Frame2,
+    frame_of: impl Fn(Body) -> crate::vehicle::stance::Frame2,
     dry_mass_kg: f64,
     dry_cg_m: DVec3,
 ) -> DVec3 {
@@ -376,7 +376,7 @@ pub(crate) fn place(
 /// on that same side.
 fn segment(r: f64, d: f64) -> (f64, f64) {
     let d = d.clamp(-r, r);
-    let s = crate::math::sqrt((r * r - d * d).max(0.0));
+    let s = crate::geometry::math::sqrt((r * r - d * d).max(0.0));
     let area = r * r * libm::acos(d / r) - d * s;
     let arm = if area > 0.0 {
         2.0 * s * s * s / (3.0 * area)

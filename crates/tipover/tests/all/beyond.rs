@@ -4,10 +4,10 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 
 use glam::DVec3;
 use proptest::prelude::*;
-use tipover::circle::{CircleSetup, Motion};
 use tipover::file::parse_vehicle;
-use tipover::overturn::static_overturn;
-use tipover::stability::{evaluate, EdgeSide};
+use tipover::measures::overturn::static_overturn;
+use tipover::measures::stability::{evaluate, EdgeSide};
+use tipover::scenarios::circle::{CircleSetup, Motion};
 use tipover::vehicle::{AddedMass, Body, CgSpec, Vehicle};
 use tipover::STANDARD_GRAVITY_M_S2 as G;
 

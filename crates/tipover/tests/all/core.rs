@@ -10,9 +10,9 @@ use std::f64::consts::FRAC_PI_2;
 
 use glam::{DVec2, DVec3};
 use tipover::ground::{Flat, HeightField};
+use tipover::measures::overturn::static_overturn;
 use tipover::mechanics::continuation::overturn;
 use tipover::mechanics::{ContactSpec, EventKind, Model, OverturnError, Solver, Wheels};
-use tipover::overturn::static_overturn;
 use tipover::scenarios::tilt::{tilt, tilted_gravity, TiltError};
 use tipover::vehicle::{ConventionalSpec, PivotSpec, Vehicle};
 use tipover::STANDARD_GRAVITY_M_S2 as G;
@@ -406,7 +406,7 @@ fn four_springs(c: &[DVec2; 4], p: DVec2, n: f64, k: [f64; 4]) -> [f64; 4] {
 /// again the wheel whose spring would go into tension lifts.
 #[test]
 fn the_wheel_whose_spring_would_pull_is_the_one_that_lifts() {
-    use tipover::circle::{CircleSetup, Motion};
+    use tipover::scenarios::circle::{CircleSetup, Motion};
     let v = shipped("mazzetto2013-conventional.toml");
     // Rigid contacts (the vehicle file's), then stiff springs.
     for (k, slope_deg, rigid) in [

@@ -11,12 +11,12 @@ use std::f64::consts::TAU;
 
 use glam::DVec3;
 use proptest::prelude::*;
-use tipover::circle::{CircleSetup, Motion};
 use tipover::file::parse_vehicle;
 use tipover::ground::GroundPlane;
-use tipover::overturn::{map_minima, static_overturn, Overturn};
-use tipover::paper_index::PaperSetup;
-use tipover::stability::{evaluate, Stability};
+use tipover::measures::overturn::{map_minima, static_overturn, Overturn};
+use tipover::measures::stability::{evaluate, Stability};
+use tipover::publication::paper_index::PaperSetup;
+use tipover::scenarios::circle::{CircleSetup, Motion};
 use tipover::vehicle::{
     MAX_LENGTH_M, MAX_LIMIT_ANGLE_RAD, MAX_MASS_KG, MIN_LENGTH_M, MIN_LIMIT_ANGLE_RAD, MIN_MASS_KG,
     MIN_STOP_ANGLE_RAD,

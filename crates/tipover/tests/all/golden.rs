@@ -1,7 +1,7 @@
 //! Golden tests against the reference publication: Mazzetto, Bietresato,
 //! Vidoni (2013), Table 4 (see golden/mazzetto2013/README.md).
 
-use tipover::mazzetto2013::{table4, Table4Cell};
+use tipover::publication::mazzetto2013::{table4, Table4Cell};
 
 use crate::common::{shipped, workspace};
 
@@ -120,8 +120,8 @@ fn table4_conventional_is_a_known_failure() {
 
 #[test]
 fn physical_mode_has_none_of_the_paper_artefacts() {
-    use tipover::circle::CircleSetup;
-    use tipover::paper_index::PaperSetup;
+    use tipover::publication::paper_index::PaperSetup;
+    use tipover::scenarios::circle::CircleSetup;
     let v = shipped("mazzetto2013-articulated.toml");
     let paper = PaperSetup::new(&v, 5.0).unwrap();
     let physical = CircleSetup::new(&v, 5.0).unwrap();

@@ -4,11 +4,11 @@ use std::f64::consts::{PI, TAU};
 
 use glam::DVec2;
 use proptest::prelude::*;
-use tipover::circle::CircleSetup;
 use tipover::ground::GroundPlane;
-use tipover::overturn::{map_minima, static_overturn};
-use tipover::stability::{evaluate, EdgeSide, Stability};
-use tipover::stance::Pose;
+use tipover::measures::overturn::{map_minima, static_overturn};
+use tipover::measures::stability::{evaluate, EdgeSide, Stability};
+use tipover::scenarios::circle::CircleSetup;
+use tipover::vehicle::stance::Pose;
 use tipover::vehicle::{Steering, Vehicle};
 
 use crate::common::{scaled, vehicle};

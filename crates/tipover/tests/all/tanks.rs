@@ -6,8 +6,8 @@ use std::f64::consts::FRAC_PI_2;
 use glam::DVec3;
 use tipover::ground::GroundPlane;
 use tipover::measures::evaluator::Evaluator;
+use tipover::measures::stability::evaluate;
 use tipover::mechanics::ContactSpec;
-use tipover::stability::evaluate;
 use tipover::vehicle::{AddedMass, Body, CgSpec, TankShape, TankSpec, Vehicle};
 
 use crate::common::{core_tip_rad, shipped};
@@ -85,7 +85,7 @@ fn side_slope_closed_form_for_a_box_tank() {
     let dry_cg = dry.stance_straight().cg_m;
     let (md, ml) = (dry.mass_kg(), t.liquid_kg());
     let cg = (dry_cg * md + liquid * ml) / (md + ml);
-    let expected = evaluate(&tipover::stance::Stance { cg_m: cg, ..st }, g).unwrap();
+    let expected = evaluate(&tipover::vehicle::stance::Stance { cg_m: cg, ..st }, g).unwrap();
     let got = Evaluator::new(&v, v.straight(), &ContactSpec::braked())
         .unwrap()
         .evaluate(g)

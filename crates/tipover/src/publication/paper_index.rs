@@ -10,15 +10,15 @@
 //! tipping line.
 //!
 //! It is kept to reproduce the publication. It has artefacts that the
-//! physical index ([`crate::stability`]) does not: below 100 on level ground,
+//! physical index ([`crate::measures::stability`]) does not: below 100 on level ground,
 //! a kink where the chosen side flips near a 2 degree slope, and an asymmetry
 //! between the two sides of the circle that comes from the construction line.
 
 use glam::DVec2;
 
+use crate::geometry::math::{atan, atan2, cos, cross, perp, sin, tan};
 use crate::ground::{GroundError, GroundPlane};
-use crate::math::{atan, atan2, cos, cross, perp, sin, tan};
-use crate::stance::{Pose, Stance};
+use crate::vehicle::stance::{Pose, Stance};
 use crate::vehicle::{KinematicsError, Steering, Vehicle};
 
 /// Stability indices of the publication's construction, percent.

@@ -6,16 +6,16 @@
 //! ascent along -Y: phi = 90 degrees, at (0, r), is the lowest point of the
 //! circle and phi = 270 degrees the highest.
 
+use crate::geometry::math::{cos, sin};
 use crate::ground::{GroundError, GroundPlane};
-use crate::math::{cos, sin};
 use glam::DVec3;
 
-use crate::energy::EnergyMargin;
+use crate::measures::energy::EnergyMargin;
 use crate::measures::evaluator::{Evaluator, EvaluatorError};
 use crate::measures::loads::{LoadError, WheelLoads};
+use crate::measures::stability::{Stability, StabilityError, Support};
 use crate::mechanics::ContactSpec;
-use crate::stability::{Stability, StabilityError, Support};
-use crate::stance::{Frame2, Pose, Stance};
+use crate::vehicle::stance::{Frame2, Pose, Stance};
 use crate::vehicle::{KinematicsError, Steered, Steering, Vehicle};
 
 /// A vehicle set up to run the circle: its steady-turn steering computed once.
@@ -172,7 +172,7 @@ impl CircleSetup {
 
     /// Physical-mode stability, standing still (quasi-static), at angular
     /// position `phi_rad` on slope `slope_rad`, computed in the body frame;
-    /// for a rigid vehicle the same as [`crate::stability::evaluate`] of
+    /// for a rigid vehicle the same as [`crate::measures::stability::evaluate`] of
     /// [`Self::stance_at`] under the plane's gravity.
     pub fn evaluate(&self, slope_rad: f64, phi_rad: f64) -> Result<Stability, CircleError> {
         self.evaluate_moving(slope_rad, phi_rad, Motion::STILL)
@@ -188,7 +188,7 @@ impl CircleSetup {
         let omega_dot = motion.accel_m_s2 / r;
         // From the turning centre, at (0, r) in the body frame, to the CG.
         let c = self.support.cg_m().truncate() - glam::DVec2::new(0.0, r);
-        -c * (omega * omega) + crate::math::perp(c) * omega_dot
+        -c * (omega * omega) + crate::geometry::math::perp(c) * omega_dot
     }
 
     /// Stability while driving the circle with `motion`: the effective gravity
@@ -268,7 +268,7 @@ impl CircleSetup {
         Ok(self.evaluator.wheel_loads(g))
     }
 
-    /// Energy stability margin at a point of the circle (see [`crate::energy`]).
+    /// Energy stability margin at a point of the circle (see [`crate::measures::energy`]).
     pub fn energy_margin(
         &self,
         slope_rad: f64,

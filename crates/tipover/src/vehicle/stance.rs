@@ -2,8 +2,8 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::math::unit;
-use crate::support_polygon::Segment;
+use crate::geometry::math::unit;
+use crate::geometry::support_polygon::Segment;
 
 /// Where a vehicle stands on the plane: its reference point (the rear axle
 /// centre) and the heading of its rear body, in plane coordinates.
@@ -42,7 +42,7 @@ pub(crate) struct Frame2 {
 impl Frame2 {
     #[inline]
     pub fn y(&self) -> DVec2 {
-        crate::math::perp(self.x)
+        crate::geometry::math::perp(self.x)
     }
     #[inline]
     pub fn point(&self, x: f64, y: f64) -> DVec2 {
@@ -65,4 +65,16 @@ pub struct Stance {
     /// axis of a conventional tractor, the chord from rear to front axle centre
     /// of an articulated one. Edges within 45 degrees of it are lateral.
     pub longitudinal: DVec2,
+}
+
+impl Stance {
+    /// True when the centre of gravity is above the ground and its foot
+    /// strictly inside the support polygon (a vehicle that can stand).
+    pub fn cg_over_support(&self) -> bool {
+        let h = self.cg_m.z;
+        h.is_finite()
+            && h > 0.0
+            && crate::geometry::support_polygon::SupportPolygon::from_contacts(&self.contacts)
+                .is_ok_and(|p| p.depth_m(self.cg_m.truncate()) > 0.0)
+    }
 }

@@ -3,9 +3,10 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::math::{atan2, cross};
-use crate::stance::Stance;
-use crate::support_polygon::{Edge, PolygonError, SupportPolygon, MAX_VERTICES};
+use crate::geometry::math::{atan2, cross};
+use crate::geometry::support_polygon::{Edge, PolygonError, SupportPolygon, MAX_VERTICES};
+use crate::mechanics::continuation::RollPart;
+use crate::vehicle::stance::Stance;
 
 /// Which side of the vehicle a support-polygon edge is on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -260,29 +261,6 @@ impl GroundEdges {
     }
 }
 
-/// Which part of the vehicle an index refers to (SPEC section 9: with a roll
-/// joint each part tips about its own axes).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RollPart {
-    /// The whole vehicle.
-    Whole,
-    /// The part on the rear wheels (an articulated tractor's rear half).
-    Rear,
-    /// The part on the front wheels (an articulated tractor's front half).
-    Front,
-}
-
-impl RollPart {
-    /// Lower-case name, for tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            RollPart::Whole => "whole",
-            RollPart::Rear => "rear-half",
-            RollPart::Front => "front-half",
-        }
-    }
-}
-
 /// The state of the vehicle's joint in the equilibrium the measures come
 /// from (SPEC section 10: a pivoting front axle or a roll joint; "axle"
 /// stands for either).
@@ -502,7 +480,7 @@ impl Best {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::support_polygon::Segment;
+    use crate::geometry::support_polygon::Segment;
 
     const TOL: f64 = 1e-12;
 

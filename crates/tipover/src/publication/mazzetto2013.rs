@@ -7,9 +7,9 @@
 //! The published values themselves are kept, as printed, with the golden
 //! tests (`golden/mazzetto2013/`), not in the library.
 
-use crate::circle::{CircleError, CircleSetup};
 use crate::ground::GroundError;
-use crate::paper_index::{PaperError, PaperSetup};
+use crate::publication::paper_index::{PaperError, PaperSetup};
+use crate::scenarios::circle::{CircleError, CircleSetup};
 use crate::vehicle::Vehicle;
 
 const fn deg(x: f64) -> f64 {

@@ -13,9 +13,9 @@
 
 use glam::DVec2;
 
-use crate::math::{atan, atan2, perp, unit, wrap_tau};
-use crate::stability::{EdgeSide, GroundEdges, StabilityError, Support};
-use crate::stance::Stance;
+use crate::geometry::math::{atan, atan2, perp, unit, wrap_tau};
+use crate::measures::stability::{EdgeSide, GroundEdges, StabilityError, Support};
+use crate::vehicle::stance::Stance;
 
 /// Where and how a vehicle tips over.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 
-use crate::math::{cross, perp};
+use crate::geometry::math::{cross, perp};
 
 /// A tyre contact: the segment across the tyre, centred on the contact centre
 /// and along the wheel's axle direction, in ground-plane coordinates (m).
