@@ -91,3 +91,88 @@ fn static_overturn(bencher: divan::Bencher) {
         black_box(tipover::overturn::static_overturn(&stance, black_box(h)))
     });
 }
+
+/// Positions of one row of the 401 x 3600 grid: every 0.1 degree.
+fn row_phis() -> Vec<f64> {
+    (0..3600).map(|i| (i as f64 * 0.1).to_radians()).collect()
+}
+
+/// The per-point path over one row of 3600 positions (slope 20 degrees):
+/// `CircleSetup::evaluate` and both margins at each point. Per item, this
+/// is the per-point figure to set the batch kernel's against.
+#[divan::bench(args = ["articulated", "conventional"])]
+fn row_per_point(bencher: divan::Bencher, tractor: &str) {
+    let setup = CircleSetup::new(&vehicle(tractor), 5.0).unwrap();
+    let phis = row_phis();
+    let slope = 20f64.to_radians();
+    bencher
+        .counter(divan::counter::ItemsCount::new(phis.len()))
+        .bench_local(|| {
+            let mut acc = 0.0;
+            for &phi in &phis {
+                let s = setup.evaluate(black_box(slope), phi).unwrap();
+                acc += s.si_roll + s.si_pitch + s.roll_margin_rad() + s.pitch_margin_rad();
+            }
+            black_box(acc)
+        });
+}
+
+/// The batch kernel, SI only, over one row of 3600 positions: the phis'
+/// axes precomputed once per grid (as `tipover circle` and the Python
+/// package do), the slope's gravity once per row.
+#[divan::bench(args = ["articulated", "conventional"])]
+fn row_batch_si(bencher: divan::Bencher, tractor: &str) {
+    use tipover::batch::{CircleBatch, PhiAxes, SlopeGravity};
+    let setup = CircleSetup::new(&vehicle(tractor), 5.0).unwrap();
+    let batch = CircleBatch::new(&setup, tipover::circle::Motion::STILL).unwrap();
+    let phis: Vec<PhiAxes> = row_phis()
+        .into_iter()
+        .map(|p| PhiAxes::new(p).unwrap())
+        .collect();
+    let (mut roll, mut pitch) = (vec![0.0; phis.len()], vec![0.0; phis.len()]);
+    bencher
+        .counter(divan::counter::ItemsCount::new(phis.len()))
+        .bench_local(|| {
+            let slope = SlopeGravity::new(black_box(20f64.to_radians())).unwrap();
+            batch
+                .index_row(&slope, &phis, &mut roll, &mut pitch)
+                .unwrap();
+            black_box((&roll, &pitch));
+        });
+}
+
+/// The batch kernel with both tilt margins (radians) and the edges.
+#[divan::bench(args = ["articulated", "conventional"])]
+fn row_batch_margins(bencher: divan::Bencher, tractor: &str) {
+    use tipover::batch::{CircleBatch, PhiAxes, SlopeGravity};
+    let setup = CircleSetup::new(&vehicle(tractor), 5.0).unwrap();
+    let batch = CircleBatch::new(&setup, tipover::circle::Motion::STILL).unwrap();
+    let phis: Vec<PhiAxes> = row_phis()
+        .into_iter()
+        .map(|p| PhiAxes::new(p).unwrap())
+        .collect();
+    let slope0 = SlopeGravity::new(0.0).unwrap();
+    let mut out = vec![batch.point_at(&slope0, &phis[0]); phis.len()];
+    bencher
+        .counter(divan::counter::ItemsCount::new(phis.len()))
+        .bench_local(|| {
+            let slope = SlopeGravity::new(black_box(20f64.to_radians())).unwrap();
+            batch.point_row(&slope, &phis, &mut out).unwrap();
+            black_box(&out);
+        });
+}
+
+/// Static overturn angle at 3600 headings: the support built once.
+#[divan::bench]
+fn overturn_batch_row(bencher: divan::Bencher) {
+    let stance = tipover_bench::conventional().stance_straight();
+    let batch = tipover::batch::OverturnBatch::new(&stance).unwrap();
+    let headings = row_phis();
+    let mut out = vec![batch.at(0.0).unwrap(); headings.len()];
+    bencher
+        .counter(divan::counter::ItemsCount::new(headings.len()))
+        .bench_local(|| {
+            batch.row(black_box(&headings), &mut out).unwrap();
+            black_box(&out);
+        });
+}

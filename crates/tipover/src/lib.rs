@@ -39,6 +39,7 @@
 #![deny(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
+pub mod batch;
 pub mod circle;
 pub mod energy;
 #[cfg(feature = "file")]

@@ -434,7 +434,7 @@ pub(crate) fn margin_vectors(rw: f64, rz: f64, gw: f64, gz: f64) -> (f64, f64) {
 /// A value monotone in atan2(y, x) on (-pi, pi], without trigonometry
 /// ("diamond angle"), to find the smallest margin before one atan2.
 #[inline]
-fn pseudo_angle(x: f64, y: f64) -> f64 {
+pub(crate) fn pseudo_angle(x: f64, y: f64) -> f64 {
     let s = x.abs() + y.abs();
     if s == 0.0 {
         return 0.0;

@@ -1,5 +1,6 @@
 //! Integration tests of the tipover library, one binary for fast linking.
 
+mod batch;
 mod beyond;
 mod closed_forms;
 mod common;
