@@ -101,6 +101,110 @@ fn circle_csv_rows_and_columns() {
     }
 }
 
+/// The columns of a CSV table by name.
+fn csv_columns(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn circle_columns_are_the_full_tables_columns_in_the_order_asked() {
+    // A rigid vehicle (the batch kernel) and one with a pivoting axle on
+    // the statics core, physical and paper index.
+    for (vehicle, index) in [
+        ("vehicles/mazzetto2013-articulated.toml", "physical"),
+        ("vehicles/mazzetto2013-articulated.toml", "paper"),
+        ("vehicles/examples/conventional-pivot.toml", "physical"),
+    ] {
+        let base = [
+            "circle",
+            "--vehicle",
+            vehicle,
+            "--radius",
+            "5",
+            "--slope",
+            "0:20:10",
+            "--phi",
+            "0:300:60",
+            "--index",
+            index,
+            "--friction",
+            "0.6",
+        ];
+        let full = tipover(&base);
+        assert!(full.status.success(), "{}", stderr(&full));
+        let (header, rows) = csv_columns(&stdout(&full));
+        let chosen = [
+            "pitch_margin_deg",
+            "si_roll",
+            "phi_deg",
+            "ltr",
+            "failure",
+            "load_fr_n",
+        ];
+        let mut args = base.to_vec();
+        args.extend([
+            "--columns",
+            "pitch_margin_deg,si_roll,phi_deg,ltr,failure,load_fr_n",
+        ]);
+        let some = tipover(&args);
+        assert!(some.status.success(), "{}", stderr(&some));
+        let (h, r) = csv_columns(&stdout(&some));
+        assert_eq!(h, chosen);
+        assert_eq!(r.len(), rows.len());
+        for (sub, row) in r.iter().zip(&rows) {
+            for (k, name) in chosen.iter().enumerate() {
+                let i = header.iter().position(|c| c == name).unwrap();
+                assert_eq!(sub[k], row[i], "{vehicle} {index} {name}");
+            }
+        }
+    }
+}
+
+#[test]
+fn circle_bad_columns_are_errors_that_list_the_valid_ones() {
+    let run = |cols: &str, format: &str| {
+        tipover(&[
+            "circle",
+            "--vehicle",
+            "vehicles/mazzetto2013-conventional.toml",
+            "--radius",
+            "5",
+            "--slope",
+            "10",
+            "--phi",
+            "90",
+            "--format",
+            format,
+            "--columns",
+            cols,
+        ])
+    };
+    let o = run("si_roll,si_rol", "csv");
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("unknown column `si_rol`"), "{e}");
+    assert!(
+        e.contains("slope_deg, phi_deg, si_roll") && e.contains("articulation_deg"),
+        "{e}"
+    );
+    assert!(o.stdout.is_empty());
+    let o = run("si_roll,si_roll", "csv");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`si_roll` is given twice"),
+        "{}",
+        stderr(&o)
+    );
+    let o = run("si_roll", "json");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("CSV output only"), "{}", stderr(&o));
+}
+
 #[test]
 fn circle_paper_json_to_a_file() {
     let out = std::env::temp_dir().join(format!("tipover-circle-{}.json", std::process::id()));

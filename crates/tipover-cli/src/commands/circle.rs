@@ -6,12 +6,13 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
+use tipover::batch::{BatchError, CircleBatch, PhiAxes, SlopeGravity};
 use tipover::circle::{CircleSetup, Motion};
 use tipover::paper_index::PaperSetup;
 use tipover::stability::{EdgeSide, Stability, SupportPhase};
 use tipover::vehicle::{Steering, Vehicle};
 
-use crate::output::{self, num, round};
+use crate::output::{self, push_fixed, round};
 use crate::range::Sweep;
 use crate::vehicle_io;
 
@@ -44,6 +45,11 @@ use crate::vehicle_io;
 /// with no equilibrium (the vehicle tips or rolls away) or with no
 /// friction-free answer (a free joint between braked axles) is reported as
 /// failed on stderr, with the reason.
+///
+/// `--columns` chooses the CSV columns and their order; only what they need
+/// is computed (the energy margins for energy_*, the statics core's
+/// equilibrium for ltr, friction_demand, failure and the loads, which is
+/// most of the time), and a point fails only on a value they need.
 ///
 /// Limits: at most 10000000 points (slopes times positions) in CSV, which is
 /// written as it is computed, and 100000 in JSON, which is written at the end.
@@ -87,6 +93,10 @@ pub struct Args {
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Csv)]
     format: TableFormat,
+    /// CSV only: the columns to write, comma-separated, in this order (each
+    /// at most once; default: all of them, in the order listed above).
+    #[arg(long, value_delimiter = ',')]
+    columns: Option<Vec<String>>,
     /// Write to this file instead of stdout.
     #[arg(long)]
     output: Option<PathBuf>,
@@ -234,11 +244,6 @@ fn row_is_finite(r: &Row) -> bool {
         && r.loads_n.iter().flatten().all(|x| x.is_finite())
 }
 
-/// A number or an empty CSV field.
-fn opt(x: Option<f64>, decimals: usize) -> String {
-    x.map_or(String::new(), |v| num(v, decimals))
-}
-
 /// Name of a support phase for tables.
 pub fn phase_name(p: SupportPhase) -> &'static str {
     match p {
@@ -249,12 +254,139 @@ pub fn phase_name(p: SupportPhase) -> &'static str {
     }
 }
 
+/// The CSV columns, in their default order.
+pub const COLUMNS: [&str; 22] = [
+    "slope_deg",
+    "phi_deg",
+    "si_roll",
+    "si_pitch",
+    "roll_margin_deg",
+    "pitch_margin_deg",
+    "roll_edge",
+    "pitch_edge",
+    "support",
+    "roll_part",
+    "energy_roll_m",
+    "energy_pitch_m",
+    "ltr",
+    "friction_demand",
+    "failure",
+    "load_rl_n",
+    "load_rr_n",
+    "load_fl_n",
+    "load_fr_n",
+    "steer_left_deg",
+    "steer_right_deg",
+    "articulation_deg",
+];
+
+/// The columns chosen, by their index in [`COLUMNS`], and what they need.
+#[derive(Clone, Debug)]
+struct Columns {
+    chosen: Vec<usize>,
+    /// The energy margins are computed.
+    energy: bool,
+    /// The statics core's equilibrium is solved (loads, LTR, friction demand).
+    loads: bool,
+}
+
+impl Columns {
+    fn all() -> Self {
+        Self::of((0..COLUMNS.len()).collect())
+    }
+
+    fn of(chosen: Vec<usize>) -> Self {
+        let named = |names: &[&str]| chosen.iter().any(|&c| names.contains(&COLUMNS[c]));
+        Self {
+            energy: named(&["energy_roll_m", "energy_pitch_m"]),
+            loads: named(&[
+                "ltr",
+                "friction_demand",
+                "failure",
+                "load_rl_n",
+                "load_rr_n",
+                "load_fl_n",
+                "load_fr_n",
+            ]),
+            chosen,
+        }
+    }
+
+    /// `--columns`: known names, each once, and CSV output only.
+    fn parse(names: Option<&[String]>, format: TableFormat) -> Result<Self> {
+        let Some(names) = names else {
+            return Ok(Self::all());
+        };
+        if format != TableFormat::Csv {
+            bail!("--columns applies to CSV output only; JSON rows always have every field");
+        }
+        let mut chosen = Vec::with_capacity(names.len());
+        for name in names {
+            let Some(i) = COLUMNS.iter().position(|c| c == name) else {
+                bail!(
+                    "--columns: unknown column `{name}`; the columns are: {}",
+                    COLUMNS.join(", ")
+                );
+            };
+            if chosen.contains(&i) {
+                bail!("--columns: `{name}` is given twice; give each column at most once");
+            }
+            chosen.push(i);
+        }
+        if chosen.is_empty() {
+            bail!(
+                "--columns: no column given; the columns are: {}",
+                COLUMNS.join(", ")
+            );
+        }
+        Ok(Self::of(chosen))
+    }
+
+    fn header(&self) -> String {
+        let names: Vec<&str> = self.chosen.iter().map(|&c| COLUMNS[c]).collect();
+        names.join(",")
+    }
+}
+
+/// The stability part of a point, from the batch kernel or the per-point path.
+struct Indices {
+    si_roll: f64,
+    si_pitch: f64,
+    roll_margin_rad: f64,
+    pitch_margin_rad: f64,
+    roll_edge: EdgeSide,
+    pitch_edge: EdgeSide,
+    phase: SupportPhase,
+    roll_part: &'static str,
+    /// The smaller physical index (the paper index aside), percent.
+    si_min: f64,
+}
+
+impl From<Stability> for Indices {
+    fn from(s: Stability) -> Self {
+        Self {
+            si_roll: s.si_roll,
+            si_pitch: s.si_pitch,
+            roll_margin_rad: s.roll_margin_rad(),
+            pitch_margin_rad: s.pitch_margin_rad(),
+            roll_edge: s.roll_edge,
+            pitch_edge: s.pitch_edge,
+            phase: s.phase,
+            roll_part: s.roll_part.name(),
+            si_min: s.si_min(),
+        }
+    }
+}
+
 /// Check the arguments and evaluate the sweep, handing each row that
 /// succeeded to `emit` as it is computed and each failure to `fail`.
+/// A rigid vehicle goes through the batch kernel (the same numbers as the
+/// per-point path, bit for bit), any other point by point on the statics core.
 fn sweep(
     vehicle: &Vehicle,
     contacts: &tipover::mechanics::ContactSpec,
     args: &Args,
+    columns: &Columns,
     mut emit: impl FnMut(&Row) -> Result<()>,
     mut fail: impl FnMut(Failure),
 ) -> Result<()> {
@@ -307,46 +439,91 @@ fn sweep(
             )
         }
     };
+    let batch = match CircleBatch::new(&physical, motion) {
+        Ok(b) => Some(b),
+        Err(BatchError::NotRigid) => None,
+        Err(e) => return Err(e.into()),
+    };
+    // Each position's body axes, once for the whole grid.
+    let axes: Vec<Result<PhiAxes, String>> = if batch.is_some() {
+        phis.iter()
+            .map(|p| PhiAxes::new(p.to_radians()).map_err(|e| e.to_string()))
+            .collect()
+    } else {
+        Vec::new()
+    };
     let (steer_left_deg, steer_right_deg, articulation_deg) = steering_deg(physical.steering());
     for &slope_deg in &slopes {
-        for &phi_deg in &phis {
-            let (slope, phi) = (slope_deg.to_radians(), phi_deg.to_radians());
-            let result = physical
-                .evaluate_moving(slope, phi, motion)
-                .map_err(|e| e.to_string())
-                .and_then(|s: Stability| match &paper {
-                    None => Ok((s.si_roll, s.si_pitch, s)),
-                    Some(p) => p
-                        .evaluate(slope, phi)
-                        .map(|i| (i.si_roll, i.si_pitch, s))
-                        .map_err(|e| e.to_string()),
-                });
+        let slope = slope_deg.to_radians();
+        let gravity = batch
+            .as_ref()
+            .map(|_| SlopeGravity::new(slope).map_err(|e| e.to_string()));
+        for (j, &phi_deg) in phis.iter().enumerate() {
+            let phi = phi_deg.to_radians();
+            let indices: Result<Indices, String> = match (&batch, &gravity) {
+                (Some(b), Some(g)) => match (g, &axes[j]) {
+                    (Ok(g), Ok(a)) => {
+                        let p = b.point_at(g, a);
+                        Ok(Indices {
+                            si_roll: p.index.si_roll,
+                            si_pitch: p.index.si_pitch,
+                            roll_margin_rad: p.roll_margin_rad,
+                            pitch_margin_rad: p.pitch_margin_rad,
+                            roll_edge: p.index.roll_edge,
+                            pitch_edge: p.index.pitch_edge,
+                            phase: SupportPhase::Rigid,
+                            roll_part: tipover::stability::RollPart::Whole.name(),
+                            si_min: p.index.si_roll.min(p.index.si_pitch),
+                        })
+                    }
+                    (Err(e), _) | (_, Err(e)) => Err(e.clone()),
+                },
+                _ => physical
+                    .evaluate_moving(slope, phi, motion)
+                    .map(Indices::from)
+                    .map_err(|e| e.to_string()),
+            };
+            let result = indices.and_then(|s| match &paper {
+                None => Ok((s.si_roll, s.si_pitch, s)),
+                Some(p) => p
+                    .evaluate(slope, phi)
+                    .map(|i| (i.si_roll, i.si_pitch, s))
+                    .map_err(|e| e.to_string()),
+            });
             match result {
                 Ok((si_roll, si_pitch, s)) => {
-                    let energy = physical.energy_margin(slope, phi, motion).ok();
-                    let loads = physical
-                        .wheel_loads(slope, phi, motion)
-                        .ok()
-                        .and_then(Result::ok);
+                    let energy = if columns.energy {
+                        physical.energy_margin(slope, phi, motion).ok()
+                    } else {
+                        None
+                    };
+                    let loads = if columns.loads {
+                        physical
+                            .wheel_loads(slope, phi, motion)
+                            .ok()
+                            .and_then(Result::ok)
+                    } else {
+                        None
+                    };
                     let demand = loads.map(|l| l.friction_demand);
                     let row = Row {
                         slope_deg,
                         phi_deg,
                         si_roll,
                         si_pitch,
-                        roll_margin_deg: s.roll_margin_rad().to_degrees(),
-                        pitch_margin_deg: s.pitch_margin_rad().to_degrees(),
+                        roll_margin_deg: s.roll_margin_rad.to_degrees(),
+                        pitch_margin_deg: s.pitch_margin_rad.to_degrees(),
                         roll_edge: s.roll_edge.name(),
                         pitch_edge: s.pitch_edge.name(),
                         support: phase_name(s.phase),
-                        roll_part: s.roll_part.name(),
+                        roll_part: s.roll_part,
                         energy_roll_m: energy.map(|e| e.roll_m),
                         energy_pitch_m: energy.map(|e| e.pitch_m),
                         ltr: loads.map(|l| l.ltr),
                         friction_demand: demand,
                         loads_n: loads.map(|l| l.normal_n),
                         failure: args.friction.zip(demand).map(|(mu, demand)| {
-                            match (demand > mu, s.si_min() < 0.0) {
+                            match (demand > mu, s.si_min < 0.0) {
                                 (false, false) => "none",
                                 (true, false) => "slides",
                                 (false, true) => "tips",
@@ -387,42 +564,102 @@ fn warn(f: &Failure) {
     );
 }
 
-/// The CSV header row.
-const CSV_HEADER: &str = "slope_deg,phi_deg,si_roll,si_pitch,roll_margin_deg,pitch_margin_deg,roll_edge,pitch_edge,support,roll_part,energy_roll_m,energy_pitch_m,ltr,friction_demand,failure,load_rl_n,load_rr_n,load_fl_n,load_fr_n,steer_left_deg,steer_right_deg,articulation_deg";
+/// The CSV rows of one sweep, built in a byte buffer and handed to the
+/// output in blocks. Slope and position are written as `{}` writes them
+/// (the shortest text that reads back the same number); each distinct
+/// value is formatted once.
+struct CsvWriter {
+    columns: Columns,
+    buf: Vec<u8>,
+    slope: (u64, String),
+    phis: std::collections::HashMap<u64, String>,
+}
 
-fn write_csv_row(out: &mut dyn Write, r: &Row) -> Result<()> {
-    writeln!(
-        out,
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-        r.slope_deg,
-        r.phi_deg,
-        num(r.si_roll, 4),
-        num(r.si_pitch, 4),
-        num(r.roll_margin_deg, 4),
-        num(r.pitch_margin_deg, 4),
-        r.roll_edge,
-        r.pitch_edge,
-        r.support,
-        r.roll_part,
-        opt(r.energy_roll_m, 5),
-        opt(r.energy_pitch_m, 5),
-        opt(r.ltr, 5),
-        opt(r.friction_demand, 5),
-        r.failure.unwrap_or(""),
-        opt(r.loads_n.map(|l| l[0]), 1),
-        opt(r.loads_n.map(|l| l[1]), 1),
-        opt(r.loads_n.map(|l| l[2]), 1),
-        opt(r.loads_n.map(|l| l[3]), 1),
-        num(r.steer_left_deg, 4),
-        num(r.steer_right_deg, 4),
-        num(r.articulation_deg, 4),
-    )?;
-    Ok(())
+/// Bytes gathered before they go to the output.
+const CSV_BLOCK: usize = 1 << 16;
+/// Most distinct positions whose text is kept (the rest are formatted each time).
+const MAX_CACHED_PHIS: usize = 1 << 20;
+
+impl CsvWriter {
+    fn new(columns: Columns) -> Self {
+        Self {
+            columns,
+            buf: Vec::with_capacity(CSV_BLOCK + 4096),
+            slope: (f64::NAN.to_bits(), String::new()),
+            phis: std::collections::HashMap::new(),
+        }
+    }
+
+    fn row(&mut self, out: &mut dyn Write, r: &Row) -> Result<()> {
+        let opt = |buf: &mut Vec<u8>, x: Option<f64>, decimals: usize| {
+            if let Some(v) = x {
+                push_fixed(buf, v, decimals);
+            }
+        };
+        for (k, &c) in self.columns.chosen.iter().enumerate() {
+            if k > 0 {
+                self.buf.push(b',');
+            }
+            let buf = &mut self.buf;
+            match COLUMNS[c] {
+                "slope_deg" => {
+                    if self.slope.0 != r.slope_deg.to_bits() {
+                        self.slope = (r.slope_deg.to_bits(), format!("{}", r.slope_deg));
+                    }
+                    buf.extend_from_slice(self.slope.1.as_bytes());
+                }
+                "phi_deg" => {
+                    let bits = r.phi_deg.to_bits();
+                    if let Some(t) = self.phis.get(&bits) {
+                        buf.extend_from_slice(t.as_bytes());
+                    } else {
+                        let t = format!("{}", r.phi_deg);
+                        buf.extend_from_slice(t.as_bytes());
+                        if self.phis.len() < MAX_CACHED_PHIS {
+                            self.phis.insert(bits, t);
+                        }
+                    }
+                }
+                "si_roll" => push_fixed(buf, r.si_roll, 4),
+                "si_pitch" => push_fixed(buf, r.si_pitch, 4),
+                "roll_margin_deg" => push_fixed(buf, r.roll_margin_deg, 4),
+                "pitch_margin_deg" => push_fixed(buf, r.pitch_margin_deg, 4),
+                "roll_edge" => buf.extend_from_slice(r.roll_edge.as_bytes()),
+                "pitch_edge" => buf.extend_from_slice(r.pitch_edge.as_bytes()),
+                "support" => buf.extend_from_slice(r.support.as_bytes()),
+                "roll_part" => buf.extend_from_slice(r.roll_part.as_bytes()),
+                "energy_roll_m" => opt(buf, r.energy_roll_m, 5),
+                "energy_pitch_m" => opt(buf, r.energy_pitch_m, 5),
+                "ltr" => opt(buf, r.ltr, 5),
+                "friction_demand" => opt(buf, r.friction_demand, 5),
+                "failure" => buf.extend_from_slice(r.failure.unwrap_or("").as_bytes()),
+                "load_rl_n" => opt(buf, r.loads_n.map(|l| l[0]), 1),
+                "load_rr_n" => opt(buf, r.loads_n.map(|l| l[1]), 1),
+                "load_fl_n" => opt(buf, r.loads_n.map(|l| l[2]), 1),
+                "load_fr_n" => opt(buf, r.loads_n.map(|l| l[3]), 1),
+                "steer_left_deg" => push_fixed(buf, r.steer_left_deg, 4),
+                "steer_right_deg" => push_fixed(buf, r.steer_right_deg, 4),
+                _ => push_fixed(buf, r.articulation_deg, 4),
+            }
+        }
+        self.buf.push(b'\n');
+        if self.buf.len() >= CSV_BLOCK {
+            self.flush(out)?;
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self, out: &mut dyn Write) -> Result<()> {
+        out.write_all(&self.buf)?;
+        self.buf.clear();
+        Ok(())
+    }
 }
 
 pub fn run(args: &Args) -> Result<()> {
     let file = vehicle_io::load(&args.vehicle)?;
     let context = || format!("circle study of {}", args.vehicle.display());
+    let columns = Columns::parse(args.columns.as_deref(), args.format)?;
     let (n_rows, n_failed) = match args.format {
         TableFormat::Csv => {
             // Rows are written as they are computed; the output is opened
@@ -430,22 +667,25 @@ pub fn run(args: &Args) -> Result<()> {
             let mut out: Option<Box<dyn Write>> = None;
             let mut n_rows = 0usize;
             let mut n_failed = 0usize;
+            let header = columns.header();
             let start = |out: &mut Option<Box<dyn Write>>| -> Result<()> {
                 if out.is_none() {
                     let mut o = output::open(args.output.as_deref())?;
-                    writeln!(o, "{CSV_HEADER}")?;
+                    writeln!(o, "{header}")?;
                     *out = Some(o);
                 }
                 Ok(())
             };
+            let mut writer = CsvWriter::new(columns.clone());
             sweep(
                 &file.vehicle,
                 &file.contacts,
                 args,
+                &columns,
                 |r| {
                     start(&mut out)?;
                     if let Some(o) = out.as_mut() {
-                        write_csv_row(o, r)?;
+                        writer.row(o, r)?;
                     }
                     n_rows += 1;
                     Ok(())
@@ -458,6 +698,7 @@ pub fn run(args: &Args) -> Result<()> {
             .with_context(context)?;
             start(&mut out)?;
             if let Some(o) = out.as_mut() {
+                writer.flush(o)?;
                 o.flush()?;
             }
             (n_rows, n_failed)
@@ -469,6 +710,7 @@ pub fn run(args: &Args) -> Result<()> {
                 &file.vehicle,
                 &file.contacts,
                 args,
+                &columns,
                 |r| {
                     rows.push(*r);
                     Ok(())
