@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Result};
 use serde::Serialize;
 use tipover::mechanics::{EventKind, OverturnError};
-use tipover::scenarios::platform::{platform_test, PlatformStep, PlatformTestError};
+use tipover::scenarios::platform::{platform_test, step_at, PlatformStep, PlatformTestError};
 use tipover::scenarios::tilt::TiltError;
 
 use crate::output::{self, num, round, Format};
@@ -144,21 +144,8 @@ const TYRES: [&str; 4] = ["rl", "rr", "fl", "fr"];
 fn at_tilts(steps: &[PlatformStep], tilts_deg: &[f64]) -> Vec<Row> {
     let mut out = Vec::new();
     for &t in tilts_deg {
-        let a = t.to_radians();
-        let Some(k) = steps.iter().position(|s| s.tilt_rad >= a - 1e-12) else {
+        let Some(s) = step_at(steps, t.to_radians()) else {
             break;
-        };
-        let s = if k == 0 || (steps[k].tilt_rad - a).abs() < 1e-12 {
-            steps[k]
-        } else {
-            let (p, q) = (steps[k - 1], steps[k]);
-            let f = (a - p.tilt_rad) / (q.tilt_rad - p.tilt_rad);
-            PlatformStep {
-                tilt_rad: a,
-                loads_n: core::array::from_fn(|i| p.loads_n[i] + f * (q.loads_n[i] - p.loads_n[i])),
-                joint_rad: p.joint_rad + f * (q.joint_rad - p.joint_rad),
-                lifted: q.lifted,
-            }
         };
         out.push(Row {
             tilt_deg: t,

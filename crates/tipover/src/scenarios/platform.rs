@@ -47,6 +47,28 @@ pub enum PlatformTestError {
     Tilt(#[from] TiltError),
 }
 
+/// The test at the deck tilt `tilt_rad`, from the steps of the
+/// continuation (in rising order): the step at that tilt, or loads and joint
+/// angle interpolated linearly between the two steps around it (the lifted
+/// tyres of the later one). `None` beyond the last step (past the overturn).
+/// `tipover platform` and the Python package print these.
+pub fn step_at(steps: &[PlatformStep], tilt_rad: f64) -> Option<PlatformStep> {
+    let a = tilt_rad;
+    let k = steps.iter().position(|s| s.tilt_rad >= a - 1e-12)?;
+    Some(if k == 0 || (steps[k].tilt_rad - a).abs() < 1e-12 {
+        steps[k]
+    } else {
+        let (p, q) = (steps[k - 1], steps[k]);
+        let f = (a - p.tilt_rad) / (q.tilt_rad - p.tilt_rad);
+        PlatformStep {
+            tilt_rad: a,
+            loads_n: core::array::from_fn(|i| p.loads_n[i] + f * (q.loads_n[i] - p.loads_n[i])),
+            joint_rad: p.joint_rad + f * (q.joint_rad - p.joint_rad),
+            lifted: q.lifted,
+        }
+    })
+}
+
 /// Run the test: `plates_m` are the plates' heights under the rear left,
 /// rear right, front left and front right wheel (zero for a plain deck).
 /// `on_step` sees each step of the continuation.
