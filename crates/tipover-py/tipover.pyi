@@ -1,0 +1,220 @@
+"""tipover: rollover stability of agricultural tractors on slopes.
+
+Python bindings of the tipover Rust library. Angles enter and leave in
+degrees (as in the CLI and the vehicle files), lengths in metres, masses in
+kilograms, speeds in m/s, indices in percent. The numbers are those of the
+``tipover`` CLI: the same library functions compute them.
+
+Heavy calls release the GIL and run in parallel over the batch.
+
+Code arrays (``numpy.int8``) index these tuples; -1 means "none" or a
+failed point:
+
+- ``EDGE_NAMES``: 0 left, 1 right, 2 front, 3 rear
+- ``SUPPORT_NAMES``: 0 rigid, 1 axle-free, 2 axle-at-stop-left, 3 axle-at-stop-right
+- ``PART_NAMES``: 0 whole, 1 rear-half, 2 front-half
+- ``OUTCOME_NAMES``: 0 tip, 1 rolls-away, 2 held-by-friction, 3 stable
+- ``FIRST_NAMES``: 0 none, 1 slide, 2 overturn, 3 rolls-away
+- ``TYRE_NAMES``: 0 rl, 1 rr, 2 fl, 3 fr
+- ``LEVEL_NAMES``: 0 safe, 1 caution, 2 danger
+"""
+
+from os import PathLike
+from typing import Any, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+EDGE_NAMES: tuple[str, str, str, str]
+SUPPORT_NAMES: tuple[str, str, str, str]
+PART_NAMES: tuple[str, str, str]
+OUTCOME_NAMES: tuple[str, str, str, str]
+FIRST_NAMES: tuple[str, str, str, str]
+TYRE_NAMES: tuple[str, str, str, str]
+LEVEL_NAMES: tuple[str, str, str]
+MAX_POINTS: int
+"""Most points of one circle study of a rigid vehicle (10 000 000)."""
+MAX_CORE_POINTS: int
+"""Most points of one circle study on the statics core (jointed or sprung
+vehicle, or ``loads=True``): 200 000."""
+
+ArrayLike = Union[float, Sequence[float], npt.NDArray[np.float64]]
+
+class VehicleError(ValueError):
+    """A vehicle file or dictionary that is not a valid vehicle; the message
+    names the field (and, for text, the line)."""
+
+class Vehicle:
+    """A checked vehicle, as read from a vehicle file (TOML; the fields are
+    documented in vehicles/README.md)."""
+
+    @staticmethod
+    def from_file(path: Union[str, PathLike[str]]) -> "Vehicle":
+        """Read a vehicle file (at most 1 MiB). Raises VehicleError."""
+    @staticmethod
+    def from_toml(text: str) -> "Vehicle":
+        """A vehicle from the text of a vehicle file. Raises VehicleError."""
+    @staticmethod
+    def from_dict(d: dict[str, Any]) -> "Vehicle":
+        """A vehicle from a dictionary with the fields of a vehicle file:
+        nested dictionaries for tables (``cg``, ``front_axle``, ...), lists of
+        dictionaries for ``mass`` and ``tank``. Raises VehicleError."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def kind(self) -> str:
+        """``"conventional"`` or ``"articulated"``."""
+    @property
+    def mass_kg(self) -> float:
+        """Total mass, kg."""
+    @property
+    def rigid(self) -> bool:
+        """True for one rigid body on rigid contacts (closed forms, batch kernel)."""
+
+def circle(
+    vehicle: Vehicle,
+    radius: float,
+    slopes: ArrayLike,
+    phis: ArrayLike,
+    speed: float = 0.0,
+    accel: float = 0.0,
+    index: str = "physical",
+    margins: bool = True,
+    loads: bool = False,
+) -> dict[str, Any]:
+    """The circle study (``tipover circle``): the rear axle centre runs
+    anticlockwise on a circle of ``radius`` m (at most 10 000) on a plane of
+    each slope in ``slopes`` (degrees, [0, 90)), at each angular position in
+    ``phis`` (degrees; 90 is the lowest point of the circle, 270 the
+    highest). ``speed`` (m/s, |v| <= 50) and ``accel`` (m/s^2, |a| <= 50)
+    add the centre of gravity's acceleration to gravity (physical index
+    only). ``index`` is ``"physical"`` or ``"paper"`` (the publication's
+    construction; margins stay physical).
+
+    Returns arrays of shape (len(slopes), len(phis)):
+    ``si_roll``, ``si_pitch`` (percent, float64), ``roll_margin_deg``,
+    ``pitch_margin_deg`` (degrees; with ``margins=True``), ``roll_edge``,
+    ``pitch_edge`` (codes into EDGE_NAMES), ``support`` (SUPPORT_NAMES),
+    ``roll_part`` (PART_NAMES), ``ok`` (bool: the point was computed; NaN
+    and -1 where not). With ``loads=True`` (the statics core's equilibrium
+    per point, about 50 us each): ``loads_n`` (len(slopes), len(phis), 4) in
+    N (rear left, rear right, front left, front right), ``ltr`` and
+    ``friction_demand`` (NaN where the vehicle has no static equilibrium).
+    Also the steering used (``steer_left_deg``, ``steer_right_deg``,
+    ``articulation_deg``), ``n_failed`` and ``failures``, a list of (slope,
+    phi, message) of the first 1000 failed points.
+
+    A rigid vehicle goes through the batch kernel (at most MAX_POINTS
+    points); a jointed or sprung one, or ``loads=True``, through the statics
+    core point by point (at most MAX_CORE_POINTS).
+    """
+
+def tilt(
+    vehicle: Vehicle, headings: ArrayLike, friction: Optional[float] = None
+) -> dict[str, npt.NDArray[Any]]:
+    """The stability map on the statics core (``tipover tilt``): for each
+    heading (degrees from uphill to the nose, anticlockwise; at most 3600)
+    the plane is tilted from level until the vehicle goes over. ``friction``
+    (above 0, at most 10) adds where the tyres slide.
+
+    Arrays of len(headings): ``heading_deg``, ``overturn_deg`` (NaN: no tip),
+    ``outcome`` (OUTCOME_NAMES), ``rolls_away_deg``, ``edge`` (EDGE_NAMES),
+    ``part`` (PART_NAMES), ``first_lift_deg``, ``lift`` (TYRE_NAMES),
+    ``stop_deg``, ``slide_deg`` (degrees, NaN where none) and ``first``
+    (FIRST_NAMES; -1 without friction).
+    """
+
+def overturn(
+    vehicle: Vehicle, heading: float, friction: Optional[float] = None
+) -> dict[str, Any]:
+    """One heading of ``tilt`` as a dictionary of names and numbers (None
+    where there is none), with ``events``: a list of (event, tyre or None,
+    angle in degrees) in the order they happen."""
+
+def static_overturn(vehicle: Vehicle, headings: ArrayLike) -> dict[str, npt.NDArray[Any]]:
+    """The closed-form static overturn angle of a rigid vehicle at each
+    heading (degrees; at most 10 000 000): ``heading_deg``, ``overturn_deg``
+    and ``edge`` (EDGE_NAMES). A jointed or sprung vehicle raises
+    ValueError: use ``tilt``."""
+
+def platform(
+    vehicle: Vehicle,
+    tilts: ArrayLike,
+    rotation: float = 90.0,
+    plates: Optional[Sequence[float]] = None,
+    friction: Optional[float] = None,
+) -> dict[str, Any]:
+    """A tilting-platform test (``tipover platform``): the vehicle standing
+    straight at ``rotation`` degrees from the deck's uphill, on four
+    ``plates`` (m, rear left, rear right, front left, front right, each
+    within +-1), the deck tilted from level. At each tilt of ``tilts``
+    (degrees in [0, 89], at most 10 000; up to the overturn): ``tilt_deg``,
+    ``loads_n`` (n, 4) in N and ``joint_deg``; then ``events`` (event, tyre,
+    angle in degrees), ``outcome`` ("tip", "rolls-away", "held-by-friction"
+    or "stable") and ``overturn_deg`` (None unless it tips)."""
+
+class MonitorOutput:
+    """The monitor's answer for one sample (None: no value yet)."""
+
+    t_s: float
+    level: str
+    reason: str
+    fault: Optional[str]
+    degraded: Optional[str]
+    roll_deg: Optional[float]
+    pitch_deg: Optional[float]
+    si_static_roll: Optional[float]
+    si_static_pitch: Optional[float]
+    si_dynamic_roll: Optional[float]
+    si_dynamic_pitch: Optional[float]
+    margin_static_roll_deg: Optional[float]
+    margin_static_pitch_deg: Optional[float]
+    margin_dynamic_roll_deg: Optional[float]
+    margin_dynamic_pitch_deg: Optional[float]
+    si: Optional[float]
+    si_rate_per_s: Optional[float]
+    time_to_danger_s: Optional[float]
+    duplicates: int
+
+class Monitor:
+    """The real-time monitor (``tipover monitor``): IMU samples in, attitude,
+    indices and a warning level out."""
+
+    def __init__(
+        self,
+        vehicle: Vehicle,
+        rate_hz: float = 100.0,
+        accel_range_g: float = 16.0,
+        gyro_range_dps: float = 2000.0,
+        mount_yaw_deg: float = 0.0,
+        mount_pitch_deg: float = 0.0,
+        mount_roll_deg: float = 0.0,
+        caution_si: Optional[float] = None,
+        danger_si: Optional[float] = None,
+        hysteresis: Optional[float] = None,
+        dwell_s: Optional[float] = None,
+        lead_s: Optional[float] = None,
+    ) -> None:
+        """Settings as ``tipover monitor``'s flags; bad ones raise ValueError."""
+    def update(
+        self,
+        t: float,
+        acc: Sequence[float],
+        gyro: Sequence[float],
+        speed: Optional[float] = None,
+        articulation_deg: Optional[float] = None,
+        steer_deg: Optional[float] = None,
+    ) -> MonitorOutput:
+        """One sample: time (s), specific force (m/s^2, sensor axes, 1 g up
+        at rest), angular rate (rad/s), speed (m/s), articulation and
+        steering (degrees). Bad numbers are faults in the answer."""
+    def run(self, samples: npt.ArrayLike) -> dict[str, Any]:
+        """A whole log: n rows of t, ax, ay, az, gx, gy, gz (s, m/s^2,
+        rad/s), optionally speed, articulation_deg, steer_deg (NaN: not
+        known); at most 10 000 000 rows. Arrays of length n (NaN: no value)
+        named as MonitorOutput's fields, ``level`` as LEVEL_NAMES codes, and
+        lists ``reason``, ``fault``, ``degraded``."""
+    @property
+    def duplicates(self) -> int: ...
