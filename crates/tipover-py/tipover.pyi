@@ -137,7 +137,8 @@ def static_overturn(vehicle: Vehicle, headings: ArrayLike) -> dict[str, npt.NDAr
     """The closed-form static overturn angle of a rigid vehicle at each
     heading (degrees; at most 10 000 000): ``heading_deg``, ``overturn_deg``
     and ``edge`` (EDGE_NAMES). A jointed or sprung vehicle raises
-    ValueError: use ``tilt``."""
+    ValueError: use ``tilt``. Where ``tilt`` has the vehicle roll away on
+    its wheels before it tips, this is the tip it would reach if held."""
 
 def platform(
     vehicle: Vehicle,

@@ -1022,7 +1022,7 @@ fn overturn<'py>(
 }
 
 /// The static overturn angle of a rigid vehicle at each heading, in closed
-/// form (the batch kernel): what `tilt` reports for a rigid vehicle's tip.
+/// form (the batch kernel): what `tilt` reports for a rigid vehicle that tips (rather than rolling away on its wheels first).
 #[pyfunction]
 fn static_overturn<'py>(
     py: Python<'py>,
