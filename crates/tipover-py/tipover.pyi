@@ -111,6 +111,18 @@ def circle(
     core point by point (at most MAX_CORE_POINTS).
     """
 
+def circle_support(vehicle: Vehicle, radius: float, index: str = "physical") -> dict[str, Any]:
+    """The support polygon of the vehicle steered for the circle of
+    ``radius`` m (``index="paper"``: with the publication's articulation), in
+    the rear body's frame (rear axle centre, x forward, y left; m):
+    ``vertices_m`` (n, 2) anticlockwise, per edge ``edge_start_m`` (n, 2),
+    ``edge_inward`` (n, 2, unit normals into the polygon), ``edge_d0_m`` (the
+    centre of gravity's foot's distance, m) and ``edge_side`` (EDGE_NAMES),
+    ``cg_m`` (x, y, height) and ``rigid`` (the closed form applies). On the
+    circle scenario's plane of slope a, at position phi, gravity in this
+    frame is g (sin a cos phi, -sin a sin phi, -cos a) (standing still), and
+    SI_i = 100 d_i(P) / d_i(P0) with P = cg + g_xy h / -g_z."""
+
 def tilt(
     vehicle: Vehicle, headings: ArrayLike, friction: Optional[float] = None
 ) -> dict[str, npt.NDArray[Any]]:

@@ -385,6 +385,18 @@ struct RowOut<'a> {
     loads: Option<LoadRow<'a>>,
 }
 
+/// `v` cut into `n` rows of `width` (empty rows when `v` is empty: an
+/// output not asked for).
+fn rows_of<T>(v: &mut [T], n: usize, width: usize) -> Vec<&mut [T]> {
+    let mut rows: Vec<&mut [T]> = if v.is_empty() {
+        Vec::new()
+    } else {
+        v.chunks_mut(width).collect()
+    };
+    rows.resize_with(n, Default::default);
+    rows
+}
+
 /// What one circle study computes, and how.
 struct CircleJob {
     physical: CircleSetup,
@@ -439,8 +451,10 @@ impl CircleJob {
                 };
                 si_roll[j] = i.si_roll;
                 si_pitch[j] = i.si_pitch;
-                roll_margin[j] = rm;
-                pitch_margin[j] = pm;
+                if self.margins {
+                    roll_margin[j] = rm;
+                    pitch_margin[j] = pm;
+                }
                 roll_edge[j] = edge_code(i.roll_edge);
                 pitch_edge[j] = edge_code(i.pitch_edge);
                 ok[j] = i.si_roll.is_finite()
@@ -523,8 +537,10 @@ impl CircleJob {
                         (p.si_roll, p.si_pitch, p.roll_margin_rad, p.pitch_margin_rad);
                     si_roll[j] = sr;
                     si_pitch[j] = sp;
-                    roll_margin[j] = rm.to_degrees();
-                    pitch_margin[j] = pm.to_degrees();
+                    if self.margins {
+                        roll_margin[j] = rm.to_degrees();
+                        pitch_margin[j] = pm.to_degrees();
+                    }
                     roll_edge[j] = edge_code(p.roll_edge);
                     pitch_edge[j] = edge_code(p.pitch_edge);
                     support[j] = support_code(p.phase);
@@ -569,8 +585,10 @@ impl CircleJob {
             if !good {
                 si_roll[j] = f64::NAN;
                 si_pitch[j] = f64::NAN;
-                roll_margin[j] = f64::NAN;
-                pitch_margin[j] = f64::NAN;
+                if self.margins {
+                    roll_margin[j] = f64::NAN;
+                    pitch_margin[j] = f64::NAN;
+                }
                 roll_edge[j] = -1;
                 pitch_edge[j] = -1;
                 support[j] = -1;
@@ -702,8 +720,9 @@ fn circle<'py>(
     };
     let mut si_roll = vec![0.0; points];
     let mut si_pitch = vec![0.0; points];
-    let mut roll_margin = vec![0.0; points];
-    let mut pitch_margin = vec![0.0; points];
+    let margin_len = if margins { points } else { 0 };
+    let mut roll_margin = vec![0.0; margin_len];
+    let mut pitch_margin = vec![0.0; margin_len];
     let mut roll_edge = vec![0i8; points];
     let mut pitch_edge = vec![0i8; points];
     let mut support = vec![0i8; points];
@@ -716,8 +735,7 @@ fn circle<'py>(
     };
     let results: Vec<(Failures, usize)> = py.detach(|| {
         let chunk = np_.max(1);
-        let mut rows: Vec<(usize, RowOut<'_>)> = Vec::with_capacity(ns);
-        let mut loads_rows: Vec<Option<LoadRow<'_>>> = if loads {
+        let mut loads_rows: Vec<Option<LoadRow<'_>>> = if loads && points > 0 {
             load_v
                 .chunks_mut(4 * chunk)
                 .zip(ltr_v.chunks_mut(chunk))
@@ -725,38 +743,39 @@ fn circle<'py>(
                 .map(|((a, b), c)| Some((a, b, c)))
                 .collect()
         } else {
-            (0..ns).map(|_| None).collect()
+            Vec::new()
         };
         loads_rows.resize_with(ns, || None);
-        for (i, (((((((((a, b), c), d), e), f), g), h), k), l)) in si_roll
-            .chunks_mut(chunk)
-            .zip(si_pitch.chunks_mut(chunk))
-            .zip(roll_margin.chunks_mut(chunk))
-            .zip(pitch_margin.chunks_mut(chunk))
-            .zip(roll_edge.chunks_mut(chunk))
-            .zip(pitch_edge.chunks_mut(chunk))
-            .zip(support.chunks_mut(chunk))
-            .zip(roll_part.chunks_mut(chunk))
-            .zip(ok.chunks_mut(chunk))
-            .zip(loads_rows)
+        let mut a = rows_of(&mut si_roll, ns, chunk).into_iter();
+        let mut b = rows_of(&mut si_pitch, ns, chunk).into_iter();
+        let mut c = rows_of(&mut roll_margin, ns, chunk).into_iter();
+        let mut d = rows_of(&mut pitch_margin, ns, chunk).into_iter();
+        let mut e = rows_of(&mut roll_edge, ns, chunk).into_iter();
+        let mut f = rows_of(&mut pitch_edge, ns, chunk).into_iter();
+        let mut g = rows_of(&mut support, ns, chunk).into_iter();
+        let mut h = rows_of(&mut roll_part, ns, chunk).into_iter();
+        let mut k = rows_of(&mut ok, ns, chunk).into_iter();
+        let rows: Vec<(usize, RowOut<'_>)> = loads_rows
+            .into_iter()
             .enumerate()
-        {
-            rows.push((
-                i,
-                RowOut {
-                    si_roll: a,
-                    si_pitch: b,
-                    roll_margin: c,
-                    pitch_margin: d,
-                    roll_edge: e,
-                    pitch_edge: f,
-                    support: g,
-                    roll_part: h,
-                    ok: k,
-                    loads: l,
-                },
-            ));
-        }
+            .map(|(i, l)| {
+                (
+                    i,
+                    RowOut {
+                        si_roll: a.next().unwrap_or_default(),
+                        si_pitch: b.next().unwrap_or_default(),
+                        roll_margin: c.next().unwrap_or_default(),
+                        pitch_margin: d.next().unwrap_or_default(),
+                        roll_edge: e.next().unwrap_or_default(),
+                        pitch_edge: f.next().unwrap_or_default(),
+                        support: g.next().unwrap_or_default(),
+                        roll_part: h.next().unwrap_or_default(),
+                        ok: k.next().unwrap_or_default(),
+                        loads: l,
+                    },
+                )
+            })
+            .collect();
         rows.into_par_iter()
             .map(|(i, out)| job.row(slopes[i], &phis, &axes, out))
             .collect()
@@ -1186,6 +1205,82 @@ fn platform<'py>(
     Ok(d)
 }
 
+/// The support polygon of the vehicle steered for the circle of `radius`
+/// (m), in the rear body's frame (rear axle centre, x forward, y left, m):
+/// what the circle study's closed form works with.
+#[pyfunction]
+#[pyo3(signature = (vehicle, radius, index = "physical"))]
+fn circle_support<'py>(
+    py: Python<'py>,
+    vehicle: &Vehicle,
+    radius: f64,
+    index: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    if !(radius > 0.0 && radius <= MAX_RADIUS_M) {
+        return Err(value_error(format!(
+            "radius = {radius}: the radius must be above 0 and at most {MAX_RADIUS_M} metres"
+        )));
+    }
+    let v = &vehicle.file;
+    let steering = match index {
+        "physical" => v
+            .vehicle
+            .steady_turn(radius)
+            .map_err(|e| value_error(format!("radius = {radius}: {e}")))?,
+        "paper" => PaperSetup::new(&v.vehicle, radius)
+            .map_err(|e| value_error(format!("index = \"paper\": {e}")))?
+            .steering(),
+        other => {
+            return Err(value_error(format!(
+                "index = {other:?}: the index is \"physical\" or \"paper\""
+            )))
+        }
+    };
+    let setup = CircleSetup::with_contacts(&v.vehicle, radius, steering, &v.contacts)
+        .map_err(|e| value_error(format!("{}: {e}", v.name)))?;
+    let s = setup.support();
+    let cg = s.cg_m();
+    let vertices: Vec<f64> = s
+        .polygon()
+        .vertices()
+        .iter()
+        .flat_map(|p| [p.x, p.y])
+        .collect();
+    let edges: Vec<_> = s.polygon().edges().collect();
+    let d = PyDict::new(py);
+    let pairs = |f: &dyn Fn(&tipover_lib::support_polygon::Edge) -> [f64; 2]| -> PyResult<Bound<'py, PyAny>> {
+        let flat: Vec<f64> = edges.iter().flat_map(f).collect();
+        Ok(Array2::from_shape_vec((edges.len(), 2), flat)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
+            .into_pyarray(py)
+            .into_any())
+    };
+    d.set_item(
+        "vertices_m",
+        Array2::from_shape_vec((vertices.len() / 2, 2), vertices)
+            .map_err(|e| PyRuntimeError::new_err(e.to_string()))?
+            .into_pyarray(py),
+    )?;
+    d.set_item("edge_start_m", pairs(&|e| [e.start.x, e.start.y])?)?;
+    d.set_item("edge_inward", pairs(&|e| [e.inward.x, e.inward.y])?)?;
+    d.set_item(
+        "edge_d0_m",
+        Array1::from_iter(edges.iter().map(|e| e.distance_m(cg.truncate()))).into_pyarray(py),
+    )?;
+    d.set_item(
+        "edge_side",
+        Array1::from_iter(
+            edges
+                .iter()
+                .map(|e| edge_code(EdgeSide::classify(e.inward, s.longitudinal()))),
+        )
+        .into_pyarray(py),
+    )?;
+    d.set_item("cg_m", PyTuple::new(py, [cg.x, cg.y, cg.z])?)?;
+    d.set_item("rigid", setup.evaluator().rigid_support().is_some())?;
+    Ok(d)
+}
+
 /// tipover: rollover stability of agricultural tractors on slopes.
 #[pymodule]
 fn tipover(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -1199,6 +1294,7 @@ fn tipover(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(overturn, m)?)?;
     m.add_function(wrap_pyfunction!(static_overturn, m)?)?;
     m.add_function(wrap_pyfunction!(platform, m)?)?;
+    m.add_function(wrap_pyfunction!(circle_support, m)?)?;
     m.add("EDGE_NAMES", PyTuple::new(py, EDGE_NAMES)?)?;
     m.add("SUPPORT_NAMES", PyTuple::new(py, SUPPORT_NAMES)?)?;
     m.add("PART_NAMES", PyTuple::new(py, PART_NAMES)?)?;

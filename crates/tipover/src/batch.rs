@@ -77,6 +77,7 @@ struct EdgeClass {
 }
 
 impl EdgeClass {
+    #[inline]
     fn edges(&self) -> &[KernelEdge] {
         &self.edges[..self.len]
     }

@@ -1,0 +1,88 @@
+"""The 1.44 M-point circle grid (401 slopes x 3600 positions) from Python
+into numpy: tipover.circle (the batch kernel on rayon's threads, the GIL
+released) against a plain vectorised numpy implementation of the same
+physical index, written here from the support polygon that
+tipover.circle_support gives.
+
+    python crates/tipover-py/bench/bench_circle.py [--repeat 7]
+
+Prints the median and fastest wall time of each and their ratio, and
+checks that the two agree (numpy's sin/cos and order of operations are not
+the library's, so to 1e-9 percent, not bit for bit). Run by hand: figures
+depend on the machine and on what else it is doing.
+"""
+
+import argparse
+import os
+import pathlib
+import time
+
+import numpy as np
+
+import tipover
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+G = 9.80665
+
+
+def numpy_si(support, slopes_deg, phis_deg):
+    """SI_roll and SI_pitch, percent, over the grid: gravity in the rear
+    body's frame, P = cg + g_xy h / -g_z, SI_i = 100 d_i(P) / d_i(P0), the
+    smallest over lateral and over front and rear edges."""
+    a = np.radians(slopes_deg)[:, None]
+    phi = np.radians(phis_deg)[None, :]
+    sa = np.sin(a)
+    gx = G * sa * np.cos(phi)
+    gy = -G * sa * np.sin(phi)
+    gz = -G * np.cos(a)
+    cx, cy, h = support["cg_m"]
+    k = h / -gz
+    px, py = cx + gx * k, cy + gy * k
+    start, inward, d0 = support["edge_start_m"], support["edge_inward"], support["edge_d0_m"]
+    lateral = np.isin(support["edge_side"], [0, 1])
+    si = [100.0 * ((px - start[i, 0]) * inward[i, 0] + (py - start[i, 1]) * inward[i, 1]) / d0[i]
+          for i in range(len(d0))]
+    roll = np.min([s for s, lat in zip(si, lateral) if lat], axis=0)
+    pitch = np.min([s for s, lat in zip(si, lateral) if not lat], axis=0)
+    return roll, pitch
+
+
+def timed(f, repeat):
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = f()
+        times.append(time.perf_counter() - t)
+    return out, float(np.median(times)), min(times)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--vehicle", default=str(ROOT / "vehicles" / "mazzetto2013-conventional.toml"))
+    args = ap.parse_args()
+    v = tipover.Vehicle.from_file(args.vehicle)
+    slopes = np.arange(401) * 0.1
+    phis = np.arange(3600) * 0.1
+    n = len(slopes) * len(phis)
+    support = tipover.circle_support(v, 5.0)
+    print(f"{v.name}, {len(slopes)} x {len(phis)} = {n} points, {os.cpu_count()} CPUs")
+    results = {}
+    for name, f in [
+        ("tipover.circle, SI and edges", lambda: tipover.circle(v, 5.0, slopes, phis, margins=False)),
+        ("tipover.circle, SI, edges and margins", lambda: tipover.circle(v, 5.0, slopes, phis)),
+        ("numpy, SI only", lambda: numpy_si(support, slopes, phis)),
+    ]:
+        out, med, best = timed(f, args.repeat)
+        results[name] = (out, med)
+        print(f"{name:40s} median {med * 1e3:8.1f} ms  fastest {best * 1e3:8.1f} ms  ({med / n * 1e9:.1f} ns/point)")
+    r = results["tipover.circle, SI and edges"][0]
+    roll, pitch = results["numpy, SI only"][0]
+    assert np.allclose(r["si_roll"], roll, rtol=0, atol=1e-9)
+    assert np.allclose(r["si_pitch"], pitch, rtol=0, atol=1e-9)
+    ratio = results["numpy, SI only"][1] / results["tipover.circle, SI and edges"][1]
+    print(f"numpy / tipover (SI only, medians): {ratio:.1f}x; results agree to 1e-9 %")
+
+
+if __name__ == "__main__":
+    main()
