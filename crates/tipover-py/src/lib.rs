@@ -438,28 +438,41 @@ impl CircleJob {
         if let (Some(b), None, None, Ok(g)) = (&self.batch, &self.paper, &loads, &gravity) {
             support.fill(0);
             roll_part.fill(0);
-            for (j, a) in axes.iter().enumerate() {
-                let (i, rm, pm) = if self.margins {
+            if self.margins {
+                for (j, a) in axes.iter().enumerate() {
                     let p = b.point_at(g, a);
-                    (
-                        p.index,
+                    let (rm, pm) = (
                         p.roll_margin_rad.to_degrees(),
                         p.pitch_margin_rad.to_degrees(),
-                    )
-                } else {
-                    (b.index_at(g, a), f64::NAN, f64::NAN)
-                };
-                si_roll[j] = i.si_roll;
-                si_pitch[j] = i.si_pitch;
-                if self.margins {
+                    );
+                    let i = p.index;
+                    si_roll[j] = i.si_roll;
+                    si_pitch[j] = i.si_pitch;
                     roll_margin[j] = rm;
                     pitch_margin[j] = pm;
+                    roll_edge[j] = edge_code(i.roll_edge);
+                    pitch_edge[j] = edge_code(i.pitch_edge);
+                    ok[j] = i.si_roll.is_finite()
+                        && i.si_pitch.is_finite()
+                        && rm.is_finite()
+                        && pm.is_finite();
                 }
-                roll_edge[j] = edge_code(i.roll_edge);
-                pitch_edge[j] = edge_code(i.pitch_edge);
-                ok[j] = i.si_roll.is_finite()
-                    && i.si_pitch.is_finite()
-                    && (!self.margins || (rm.is_finite() && pm.is_finite()));
+            } else {
+                // Zipped, so that no index is bounds-checked in the hot loop.
+                let outs = si_roll
+                    .iter_mut()
+                    .zip(si_pitch.iter_mut())
+                    .zip(roll_edge.iter_mut())
+                    .zip(pitch_edge.iter_mut())
+                    .zip(ok.iter_mut());
+                for (((((r, p), re), pe), k), a) in outs.zip(axes) {
+                    let i = b.index_at(g, a);
+                    *r = i.si_roll;
+                    *p = i.si_pitch;
+                    *re = edge_code(i.roll_edge);
+                    *pe = edge_code(i.pitch_edge);
+                    *k = i.si_roll.is_finite() && i.si_pitch.is_finite();
+                }
             }
             if ok.iter().all(|&x| x) {
                 return (Vec::new(), 0);

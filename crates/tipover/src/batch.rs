@@ -77,7 +77,7 @@ struct EdgeClass {
 }
 
 impl EdgeClass {
-    #[inline]
+    #[inline(always)]
     fn edges(&self) -> &[KernelEdge] {
         &self.edges[..self.len]
     }
@@ -224,7 +224,7 @@ impl CircleBatch {
 
     /// The effective gravity in the rear body's frame, m/s^2 (as
     /// [`CircleSetup::effective_gravity_m_s2`]).
-    #[inline]
+    #[inline(always)]
     pub fn gravity_m_s2(&self, slope: &SlopeGravity, phi: &PhiAxes) -> DVec3 {
         let a = self.accel_m_s2;
         DVec3::new(
@@ -235,13 +235,13 @@ impl CircleBatch {
     }
 
     /// P, the centre of gravity projected along `g` (as `stability::project`).
-    #[inline]
+    #[inline(always)]
     fn project(&self, g: DVec3, k: f64) -> DVec2 {
         self.cg_m.truncate() + g.truncate() * k
     }
 
     /// SI_roll and SI_pitch with their edges at one point.
-    #[inline]
+    #[inline(always)]
     pub fn index_at(&self, slope: &SlopeGravity, phi: &PhiAxes) -> IndexPoint {
         let g = self.gravity_m_s2(slope, phi);
         let p = self.project(g, self.cg_m.z / -g.z);
@@ -256,7 +256,7 @@ impl CircleBatch {
     }
 
     /// The indices and both tilt margins at one point.
-    #[inline]
+    #[inline(always)]
     pub fn point_at(&self, slope: &SlopeGravity, phi: &PhiAxes) -> BatchPoint {
         let g = self.gravity_m_s2(slope, phi);
         let p = self.project(g, self.cg_m.z / -g.z);
@@ -325,7 +325,7 @@ fn check_len(what: &'static str, got: usize, expected: usize) -> Result<(), Batc
 /// The smallest SI over one class, as `stability::Best` finds it: the ratio
 /// d / d0 compared by cross-multiplying, the first edge kept on a tie, one
 /// division at the end.
-#[inline]
+#[inline(always)]
 fn least_index(class: &EdgeClass, p: DVec2) -> (f64, EdgeSide) {
     let edges = class.edges();
     let first = edges[0];
@@ -342,7 +342,7 @@ fn least_index(class: &EdgeClass, p: DVec2) -> (f64, EdgeSide) {
 }
 
 /// [`least_index`] and the smallest margin over the class, as (dot, cross).
-#[inline]
+#[inline(always)]
 fn least_with_margin(class: &EdgeClass, p: DVec2, g: DVec3, h: f64) -> (f64, EdgeSide, (f64, f64)) {
     let edges = class.edges();
     let (mut d, mut d0, mut side) = (0.0, 1.0, edges[0].side);
