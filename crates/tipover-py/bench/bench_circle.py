@@ -74,14 +74,15 @@ def main():
         ("numpy, SI only", lambda: numpy_si(support, slopes, phis)),
     ]:
         out, med, best = timed(f, args.repeat)
-        results[name] = (out, med)
+        results[name] = (out, med, best)
         print(f"{name:40s} median {med * 1e3:8.1f} ms  fastest {best * 1e3:8.1f} ms  ({med / n * 1e9:.1f} ns/point)")
     r = results["tipover.circle, SI and edges"][0]
     roll, pitch = results["numpy, SI only"][0]
     assert np.allclose(r["si_roll"], roll, rtol=0, atol=1e-9)
     assert np.allclose(r["si_pitch"], pitch, rtol=0, atol=1e-9)
     ratio = results["numpy, SI only"][1] / results["tipover.circle, SI and edges"][1]
-    print(f"numpy / tipover (SI only, medians): {ratio:.1f}x; results agree to 1e-9 %")
+    fast = results["numpy, SI only"][2] / results["tipover.circle, SI and edges"][2]
+    print(f"numpy / tipover (SI only): {ratio:.1f}x on medians, {fast:.1f}x on the fastest runs; results agree to 1e-9 %")
 
 
 if __name__ == "__main__":
