@@ -618,9 +618,31 @@ impl CircleJob {
     }
 }
 
-/// The circle study: the rear axle centre anticlockwise on a circle of
-/// `radius` (m) on planes of each slope in `slopes` (degrees, [0, 90)), at
-/// each angular position in `phis` (degrees; 90 is the lowest point).
+/// The circle study (`tipover circle`): the rear axle centre runs
+/// anticlockwise on a circle of `radius` m (at most 10 000) on a plane of
+/// each slope in `slopes` (degrees, [0, 90)), at each angular position in
+/// `phis` (degrees; 90 is the lowest point of the circle, 270 the
+/// highest). `speed` (m/s, |v| <= 50) and `accel` (m/s^2, |a| <= 50)
+/// add the centre of gravity's acceleration to gravity (physical index
+/// only). `index` is `"physical"` or `"paper"` (the publication's
+/// construction; margins stay physical).
+///
+/// Returns arrays of shape (len(slopes), len(phis)):
+/// `si_roll`, `si_pitch` (percent, float64), `roll_margin_deg`,
+/// `pitch_margin_deg` (degrees; with `margins=True`), `roll_edge`,
+/// `pitch_edge` (codes into EDGE_NAMES), `support` (SUPPORT_NAMES),
+/// `roll_part` (PART_NAMES), `ok` (bool: the point was computed; NaN
+/// and -1 where not). With `loads=True` (the statics core's equilibrium
+/// per point, about 50 us each): `loads_n` (len(slopes), len(phis), 4) in
+/// N (rear left, rear right, front left, front right), `ltr` and
+/// `friction_demand` (NaN where the vehicle has no static equilibrium).
+/// Also the steering used (`steer_left_deg`, `steer_right_deg`,
+/// `articulation_deg`), `n_failed` and `failures`, a list of (slope,
+/// phi, message) of the first 1000 failed points.
+///
+/// A rigid vehicle goes through the batch kernel (at most MAX_POINTS
+/// points); a jointed or sprung one, or `loads=True`, through the statics
+/// core point by point (at most MAX_CORE_POINTS).
 #[pyfunction]
 #[pyo3(signature = (vehicle, radius, slopes, phis, speed = 0.0, accel = 0.0, index = "physical", margins = true, loads = false))]
 #[allow(clippy::too_many_arguments)]
@@ -973,9 +995,16 @@ fn tilt_point(
     ))
 }
 
-/// The stability map on the statics core, as `tipover tilt`: for each
-/// heading (degrees from uphill to the nose, anticlockwise) the plane tilted
-/// from level until the vehicle goes over.
+/// The stability map on the statics core (`tipover tilt`): for each
+/// heading (degrees from uphill to the nose, anticlockwise; at most 3600)
+/// the plane is tilted from level until the vehicle goes over. `friction`
+/// (above 0, at most 10) adds where the tyres slide.
+///
+/// Arrays of len(headings): `heading_deg`, `overturn_deg` (NaN: no tip),
+/// `outcome` (OUTCOME_NAMES), `rolls_away_deg`, `edge` (EDGE_NAMES),
+/// `part` (PART_NAMES), `first_lift_deg`, `lift` (TYRE_NAMES),
+/// `stop_deg`, `slide_deg` (degrees, NaN where none) and `first`
+/// (FIRST_NAMES; -1 without friction).
 #[pyfunction]
 #[pyo3(signature = (vehicle, headings, friction = None))]
 fn tilt<'py>(
@@ -1015,7 +1044,9 @@ fn tilt<'py>(
     Ok(d)
 }
 
-/// One heading of the stability map with its events, as a dictionary.
+/// One heading of `tilt` as a dictionary of names and numbers (None
+/// where there is none), with `events`: a list of (event, tyre or None,
+/// angle in degrees) in the order they happen.
 #[pyfunction]
 #[pyo3(signature = (vehicle, heading, friction = None))]
 fn overturn<'py>(
@@ -1053,8 +1084,11 @@ fn overturn<'py>(
     Ok(d)
 }
 
-/// The static overturn angle of a rigid vehicle at each heading, in closed
-/// form (the batch kernel): what `tilt` reports for a rigid vehicle that tips (rather than rolling away on its wheels first).
+/// The closed-form static overturn angle of a rigid vehicle at each
+/// heading (degrees; at most 10 000 000): `heading_deg`, `overturn_deg`
+/// and `edge` (EDGE_NAMES). A jointed or sprung vehicle raises
+/// ValueError: use `tilt`. Where `tilt` has the vehicle roll away on
+/// its wheels before it tips, this is the tip it would reach if held.
 #[pyfunction]
 fn static_overturn<'py>(
     py: Python<'py>,
@@ -1102,7 +1136,14 @@ fn static_overturn<'py>(
     Ok(d)
 }
 
-/// A tilting-platform test, as `tipover platform`.
+/// A tilting-platform test (`tipover platform`): the vehicle standing
+/// straight at `rotation` degrees from the deck's uphill, on four
+/// `plates` (m, rear left, rear right, front left, front right, each
+/// within +-1), the deck tilted from level. At each tilt of `tilts`
+/// (degrees in [0, 89], at most 10 000; up to the overturn): `tilt_deg`,
+/// `loads_n` (n, 4) in N and `joint_deg`; then `events` (event, tyre,
+/// angle in degrees), `outcome` ("tip", "rolls-away", "held-by-friction"
+/// or "stable") and `overturn_deg` (None unless it tips).
 #[pyfunction]
 #[pyo3(signature = (vehicle, tilts, rotation = 90.0, plates = None, friction = None))]
 fn platform<'py>(
