@@ -274,3 +274,11 @@ mod tests {
         }
     }
 }
+
+/// True when an edge with inward normal `inward` is lateral for a vehicle
+/// whose longitudinal axis is `longitudinal`: closer to that axis than 45
+/// degrees, that is with its normal closer than 45 degrees to the lateral
+/// axis (SPEC section 6).
+pub fn is_lateral(inward: DVec2, longitudinal: DVec2) -> bool {
+    crate::geometry::math::cross(longitudinal, inward).abs() >= inward.dot(longitudinal).abs()
+}

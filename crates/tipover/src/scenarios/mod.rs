@@ -2,6 +2,7 @@
 //! map of a vehicle on a tilting plane ([`tilt`]) and a tilting-platform
 //! test with plates ([`platform`]).
 
+pub mod batch;
 pub mod circle;
 pub mod platform;
 pub mod tilt;

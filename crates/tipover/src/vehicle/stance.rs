@@ -69,12 +69,17 @@ pub struct Stance {
 
 impl Stance {
     /// True when the centre of gravity is above the ground and its foot
-    /// strictly inside the support polygon (a vehicle that can stand).
+    /// strictly inside the support polygon, which has lateral edges and
+    /// front or rear ones (a vehicle that can stand, with indices of both
+    /// kinds).
     pub fn cg_over_support(&self) -> bool {
+        use crate::geometry::support_polygon::{is_lateral, SupportPolygon};
         let h = self.cg_m.z;
-        h.is_finite()
-            && h > 0.0
-            && crate::geometry::support_polygon::SupportPolygon::from_contacts(&self.contacts)
-                .is_ok_and(|p| p.depth_m(self.cg_m.truncate()) > 0.0)
+        let Ok(p) = SupportPolygon::from_contacts(&self.contacts) else {
+            return false;
+        };
+        let lateral = p.edges().any(|e| is_lateral(e.inward, self.longitudinal));
+        let other = p.edges().any(|e| !is_lateral(e.inward, self.longitudinal));
+        h.is_finite() && h > 0.0 && lateral && other && p.depth_m(self.cg_m.truncate()) > 0.0
     }
 }
