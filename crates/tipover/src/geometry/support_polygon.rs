@@ -186,6 +186,14 @@ fn turns_left(o: DVec2, a: DVec2, b: DVec2) -> bool {
     c > 0.0 && c * c > COLLINEAR_SINE * COLLINEAR_SINE * u.length_squared() * w.length_squared()
 }
 
+/// True when an edge with inward normal `inward` is lateral for a vehicle
+/// whose longitudinal axis is `longitudinal`: closer to that axis than 45
+/// degrees, that is with its normal closer than 45 degrees to the lateral
+/// axis (SPEC section 6).
+pub fn is_lateral(inward: DVec2, longitudinal: DVec2) -> bool {
+    crate::geometry::math::cross(longitudinal, inward).abs() >= inward.dot(longitudinal).abs()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -273,12 +281,4 @@ mod tests {
             assert!(e.distance_m(e.end).abs() < 1e-12);
         }
     }
-}
-
-/// True when an edge with inward normal `inward` is lateral for a vehicle
-/// whose longitudinal axis is `longitudinal`: closer to that axis than 45
-/// degrees, that is with its normal closer than 45 degrees to the lateral
-/// axis (SPEC section 6).
-pub fn is_lateral(inward: DVec2, longitudinal: DVec2) -> bool {
-    crate::geometry::math::cross(longitudinal, inward).abs() >= inward.dot(longitudinal).abs()
 }
