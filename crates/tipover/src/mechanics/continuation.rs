@@ -543,54 +543,39 @@ pub fn overturn<G: Ground + ?Sized>(
                         last = (rolls_away, turned_rad);
                     }
                 }
-                // A tyre at its spring's free length may hold the vehicle by
-                // its sideways grip alone (through the spring's tilted axis)
-                // until that fails: let it go, and the vehicle may stand on
-                // (the tyre comes down again without the force it held).
-                if let Some((st, eq)) = regrip(model, solver, &ls, &leq, path.gravity_m_s2(h)) {
-                    for i in 0..4 {
-                        if !leq.lifted[i] && (eq.lifted[i] || eq.released[i]) {
-                            push(
-                                &mut out,
-                                Event {
-                                    kind: EventKind::Lift(i),
-                                    angle_rad: 0.5 * (l + h),
-                                    loaded: leq.lifted.map(|x| !x),
-                                    joint_rad: leq.joint_rad,
-                                    part: RollPart::Whole,
-                                    state: ls,
-                                },
-                            );
+                // Two ways on past a lost equilibrium. A tyre at its spring's
+                // free length may hold the vehicle by its sideways grip alone
+                // (through the spring's tilted axis) until that fails: let it
+                // go, and the vehicle may stand on (the tyre comes down again
+                // without the force it held). Or a joint's stop catches the
+                // fall (a pivoting axle's chassis rolling onto its stop once
+                // a tyre tips onto its edge): the vehicle goes on from the
+                // stop.
+                let g = path.gravity_m_s2(h);
+                let on = regrip(model, solver, &ls, &leq, g)
+                    .map(|r| (r, None))
+                    .or_else(|| {
+                        catch_on_stop(model, ground, &ls, &leq, g).map(|r| (r, Some(r.1.at_stop)))
+                    });
+                if let Some(((st, eq), stop)) = on {
+                    let at = |kind| Event {
+                        kind,
+                        angle_rad: 0.5 * (l + h),
+                        loaded: leq.lifted.map(|x| !x),
+                        joint_rad: leq.joint_rad,
+                        part: RollPart::Whole,
+                        state: ls,
+                    };
+                    match stop {
+                        Some(side) => push(&mut out, at(EventKind::Stop(side))),
+                        None => {
+                            for i in 0..4 {
+                                if !leq.lifted[i] && (eq.lifted[i] || eq.released[i]) {
+                                    push(&mut out, at(EventKind::Lift(i)));
+                                }
+                            }
                         }
                     }
-                    on_step(h, &eq);
-                    lo = h;
-                    lo_state = st;
-                    lo_eq = eq;
-                    step = TILT_STEP_RAD;
-                    a = (lo + step).min(MAX_TILT_RAD.max(lo));
-                    if lo >= MAX_TILT_RAD {
-                        break;
-                    }
-                    continue;
-                }
-                // A fall that a joint's stop catches (a pivoting axle's
-                // chassis rolling onto its stop once a tyre tips onto its
-                // edge): the vehicle goes on from the stop.
-                if let Some((st, eq)) =
-                    catch_on_stop(model, ground, &ls, &leq, path.gravity_m_s2(h))
-                {
-                    push(
-                        &mut out,
-                        Event {
-                            kind: EventKind::Stop(eq.at_stop),
-                            angle_rad: 0.5 * (l + h),
-                            loaded: leq.lifted.map(|x| !x),
-                            joint_rad: leq.joint_rad,
-                            part: RollPart::Whole,
-                            state: ls,
-                        },
-                    );
                     on_step(h, &eq);
                     lo = h;
                     lo_state = st;
