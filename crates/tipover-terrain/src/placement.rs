@@ -17,10 +17,10 @@ use tipover::ground::{Flat, Ground};
 use tipover::measures::evaluator::{Evaluator, EvaluatorError};
 use tipover::measures::loads::WheelLoads;
 use tipover::measures::modes::modes;
+use tipover::measures::stability::{EdgeSide, StabilityError};
 use tipover::mechanics::equilibrium::State;
 use tipover::mechanics::kinematics::joint_held_by_friction;
 use tipover::mechanics::{ContactSpec, EquilibriumError, Solver};
-use tipover::stability::{EdgeSide, StabilityError};
 use tipover::vehicle::Vehicle;
 use tipover::STANDARD_GRAVITY_M_S2;
 

@@ -112,7 +112,7 @@ impl PlacedTank {
     /// The liquid's centre of gravity under the effective gravity `g`
     /// (stance frame), stance frame, m.
     pub fn liquid_cg_m(&self, g: DVec3) -> DVec3 {
-        let y = crate::math::perp(self.x);
+        let y = crate::geometry::math::perp(self.x);
         let gt = DVec3::new(g.truncate().dot(self.x), g.truncate().dot(y), g.z);
         let c = match self.shape {
             TankShape::Box => box_liquid_centroid(self.size_m, self.fill_fraction, gt),
@@ -233,7 +233,7 @@ fn cut(size: DVec3, up: DVec3, k: f64) -> (f64, DVec3) {
         let m = pts.v[..pts.n].iter().copied().sum::<DVec3>() / pts.n as f64;
         let e1 = (pts.v[0] - m).normalize_or_zero();
         let e2 = up.cross(e1);
-        let angle = |p: DVec3| crate::math::atan2((p - m).dot(e2), (p - m).dot(e1));
+        let angle = |p: DVec3| crate::geometry::math::atan2((p - m).dot(e2), (p - m).dot(e1));
         // Insertion sort by angle (at most six points).
         for i in 1..pts.n {
             let mut j = i;
@@ -272,25 +272,65 @@ fn cut(size: DVec3, up: DVec3, k: f64) -> (f64, DVec3) {
 /// the box's reach in 50 steps, below any physical resolution.
 const SURFACE_STEPS: usize = 50;
 
+/// The level k of a free surface holding `target` of a tank's `full`
+/// volume, `volume(k)` rising from 0 at `lo` to `full` at `hi`: regula falsi
+/// (Illinois), kept in the bracket, at most [`SURFACE_STEPS`] cuts.
+fn surface_level(
+    mut lo: f64,
+    mut hi: f64,
+    full: f64,
+    target: f64,
+    volume: impl Fn(f64) -> f64,
+) -> f64 {
+    let (mut flo, mut fhi) = (-target, full - target);
+    let mut k = 0.5 * (lo + hi);
+    let mut side = 0i8;
+    for _ in 0..SURFACE_STEPS {
+        k = if fhi > flo {
+            (lo * fhi - hi * flo) / (fhi - flo)
+        } else {
+            0.5 * (lo + hi)
+        };
+        if !(k > lo && k < hi) {
+            k = 0.5 * (lo + hi);
+        }
+        let f = volume(k) - target;
+        if f.abs() <= 1e-14 * full || hi - lo <= 1e-15 * (hi.abs() + lo.abs()) {
+            break;
+        }
+        if f < 0.0 {
+            lo = k;
+            flo = f;
+            if side == -1 {
+                fhi *= 0.5;
+            }
+            side = -1;
+        } else {
+            hi = k;
+            fhi = f;
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    k
+}
+
 fn clipped_centroid(size: DVec3, fill: f64, g: DVec3) -> DVec3 {
     let up = -g.normalize();
     let target = fill * size.x * size.y * size.z;
     let c = corners(size);
-    let (mut lo, mut hi) = c
+    let (lo, hi) = c
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
             let f = up.dot(*p);
             (lo.min(f), hi.max(f))
         });
-    for _ in 0..SURFACE_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if cut(size, up, mid).0 < target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let (v, m) = cut(size, up, 0.5 * (lo + hi));
+    let k = surface_level(lo, hi, size.x * size.y * size.z, target, |k| {
+        cut(size, up, k).0
+    });
+    let (v, m) = cut(size, up, k);
     if v > 0.0 {
         m / v
     } else {
@@ -302,7 +342,7 @@ fn clipped_centroid(size: DVec3, fill: f64, g: DVec3) -> DVec3 {
 /// system centre of gravity with the liquid at rest (level with the body).
 pub(crate) fn place(
     tanks: &[Option<TankSpec>; MAX_TANKS],
-    frame_of: impl Fn(Body) -> crate::stance::Frame2,
+    frame_of: impl Fn(Body) -> crate::vehicle::stance::Frame2,
     dry_mass_kg: f64,
     dry_cg_m: DVec3,
 ) -> DVec3 {
@@ -336,7 +376,7 @@ pub(crate) fn place(
 /// on that same side.
 fn segment(r: f64, d: f64) -> (f64, f64) {
     let d = d.clamp(-r, r);
-    let s = crate::math::sqrt((r * r - d * d).max(0.0));
+    let s = crate::geometry::math::sqrt((r * r - d * d).max(0.0));
     let area = r * r * libm::acos(d / r) - d * s;
     let arm = if area > 0.0 {
         2.0 * s * s * s / (3.0 * area)
@@ -402,16 +442,9 @@ pub fn cylinder_liquid_centroid(l: f64, r: f64, fill: f64, g: DVec3) -> DVec3 {
     }
     let target = fill * core::f64::consts::PI * r * r * l;
     let reach = r + (g.x / DVec2::new(g.y, g.z).length()).abs() * l / 2.0;
-    let (mut lo, mut hi) = (-reach, reach);
-    for _ in 0..SURFACE_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if cylinder_cut(l, r, g, mid).0 < target {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let (v, m) = cylinder_cut(l, r, g, 0.5 * (lo + hi));
+    let full = core::f64::consts::PI * r * r * l;
+    let k = surface_level(-reach, reach, full, target, |k| cylinder_cut(l, r, g, k).0);
+    let (v, m) = cylinder_cut(l, r, g, k);
     if v > 0.0 {
         m / v
     } else {

@@ -1,5 +1,6 @@
 //! Integration tests of the tipover library, one binary for fast linking.
 
+mod batch;
 mod beyond;
 mod closed_forms;
 mod common;
@@ -7,6 +8,7 @@ mod core;
 mod finite_results;
 mod golden;
 mod input_limits;
+mod joint_statics;
 mod pivot_phase;
 mod properties;
 mod tanks;

@@ -3,7 +3,7 @@
 
 use glam::DVec2;
 
-use crate::math::{cross, perp};
+use crate::geometry::math::{cross, perp};
 
 /// A tyre contact: the segment across the tyre, centred on the contact centre
 /// and along the wheel's axle direction, in ground-plane coordinates (m).
@@ -184,6 +184,14 @@ fn turns_left(o: DVec2, a: DVec2, b: DVec2) -> bool {
     let c = cross(u, w);
     // c > sine |u| |w|, squared to spare two square roots.
     c > 0.0 && c * c > COLLINEAR_SINE * COLLINEAR_SINE * u.length_squared() * w.length_squared()
+}
+
+/// True when an edge with inward normal `inward` is lateral for a vehicle
+/// whose longitudinal axis is `longitudinal`: closer to that axis than 45
+/// degrees, that is with its normal closer than 45 degrees to the lateral
+/// axis (SPEC section 6).
+pub fn is_lateral(inward: DVec2, longitudinal: DVec2) -> bool {
+    crate::geometry::math::cross(longitudinal, inward).abs() >= inward.dot(longitudinal).abs()
 }
 
 #[cfg(test)]

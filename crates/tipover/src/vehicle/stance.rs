@@ -2,8 +2,8 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::math::unit;
-use crate::support_polygon::Segment;
+use crate::geometry::math::unit;
+use crate::geometry::support_polygon::Segment;
 
 /// Where a vehicle stands on the plane: its reference point (the rear axle
 /// centre) and the heading of its rear body, in plane coordinates.
@@ -42,7 +42,7 @@ pub(crate) struct Frame2 {
 impl Frame2 {
     #[inline]
     pub fn y(&self) -> DVec2 {
-        crate::math::perp(self.x)
+        crate::geometry::math::perp(self.x)
     }
     #[inline]
     pub fn point(&self, x: f64, y: f64) -> DVec2 {
@@ -65,4 +65,21 @@ pub struct Stance {
     /// axis of a conventional tractor, the chord from rear to front axle centre
     /// of an articulated one. Edges within 45 degrees of it are lateral.
     pub longitudinal: DVec2,
+}
+
+impl Stance {
+    /// True when the centre of gravity is above the ground and its foot
+    /// strictly inside the support polygon, which has lateral edges and
+    /// front or rear ones (a vehicle that can stand, with indices of both
+    /// kinds).
+    pub fn cg_over_support(&self) -> bool {
+        use crate::geometry::support_polygon::{is_lateral, SupportPolygon};
+        let h = self.cg_m.z;
+        let Ok(p) = SupportPolygon::from_contacts(&self.contacts) else {
+            return false;
+        };
+        let lateral = p.edges().any(|e| is_lateral(e.inward, self.longitudinal));
+        let other = p.edges().any(|e| !is_lateral(e.inward, self.longitudinal));
+        h.is_finite() && h > 0.0 && lateral && other && p.depth_m(self.cg_m.truncate()) > 0.0
+    }
 }

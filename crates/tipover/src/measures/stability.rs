@@ -3,9 +3,10 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::math::{atan2, cross};
-use crate::stance::Stance;
-use crate::support_polygon::{Edge, PolygonError, SupportPolygon, MAX_VERTICES};
+use crate::geometry::math::{atan2, cross};
+use crate::geometry::support_polygon::{Edge, PolygonError, SupportPolygon, MAX_VERTICES};
+use crate::mechanics::continuation::RollPart;
+use crate::vehicle::stance::Stance;
 
 /// Which side of the vehicle a support-polygon edge is on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -43,7 +44,7 @@ impl EdgeSide {
     pub fn classify(inward: DVec2, longitudinal: DVec2) -> EdgeSide {
         let along = inward.dot(longitudinal);
         let across = cross(longitudinal, inward); // inward . left
-        if across.abs() >= along.abs() {
+        if crate::geometry::support_polygon::is_lateral(inward, longitudinal) {
             // The inward normal of a left edge points right.
             if across < 0.0 {
                 EdgeSide::Left
@@ -260,29 +261,6 @@ impl GroundEdges {
     }
 }
 
-/// Which part of the vehicle an index refers to (SPEC section 9: with a roll
-/// joint each part tips about its own axes).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RollPart {
-    /// The whole vehicle.
-    Whole,
-    /// The part on the rear wheels (an articulated tractor's rear half).
-    Rear,
-    /// The part on the front wheels (an articulated tractor's front half).
-    Front,
-}
-
-impl RollPart {
-    /// Lower-case name, for tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            RollPart::Whole => "whole",
-            RollPart::Rear => "rear-half",
-            RollPart::Front => "front-half",
-        }
-    }
-}
-
 /// The state of the vehicle's joint in the equilibrium the measures come
 /// from (SPEC section 10: a pivoting front axle or a roll joint; "axle"
 /// stands for either).
@@ -434,7 +412,7 @@ pub(crate) fn margin_vectors(rw: f64, rz: f64, gw: f64, gz: f64) -> (f64, f64) {
 /// A value monotone in atan2(y, x) on (-pi, pi], without trigonometry
 /// ("diamond angle"), to find the smallest margin before one atan2.
 #[inline]
-fn pseudo_angle(x: f64, y: f64) -> f64 {
+pub(crate) fn pseudo_angle(x: f64, y: f64) -> f64 {
     let s = x.abs() + y.abs();
     if s == 0.0 {
         return 0.0;
@@ -502,7 +480,7 @@ impl Best {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::support_polygon::Segment;
+    use crate::geometry::support_polygon::Segment;
 
     const TOL: f64 = 1e-12;
 
