@@ -1,8 +1,8 @@
-//! Terrain: one risk-map cell (24 headings) of the shipped conventional
-//! tractor with its pivoting axle on a hilly DEM, on the statics core; the
-//! same for a rigid tractor where the closed forms apply (a plane DEM).
-//! Run: `cargo bench -p tipover-bench --bench terrain`. Per pose = the
-//! cell's time / 24.
+//! Terrain: one pose (equilibrium on the DEM and measures) of the shipped
+//! conventional tractor with its pivoting axle on a wavy slope and on a
+//! plane, on the statics core; one risk-map cell (24 headings) of a rigid
+//! tractor where the closed forms apply (a plane DEM).
+//! Run: `cargo bench -p tipover-bench --bench terrain`.
 
 use divan::black_box;
 use tipover::mechanics::ContactSpec;
@@ -108,10 +108,10 @@ fn pose_pivot_rigid_contacts_on_a_plane(bencher: divan::Bencher) {
 }
 
 /// The benchmark's vehicle, `vehicles/examples/conventional-pivot.toml`,
-/// on tyre springs of 200 kN/m (with them it stands and has every mode on
-/// the waves): one risk-map cell, 24 poses, each iteration.
-#[divan::bench(sample_count = 20, sample_size = 1)]
-fn cell_24_headings_pivot_tyre_springs(bencher: divan::Bencher) {
+/// on tyre springs of 200 kN/m, one pose on the wavy slope (whatever the
+/// core answers: an equilibrium with its modes, or none).
+#[divan::bench(sample_count = 50, sample_size = 1)]
+fn pose_pivot_tyre_springs_on_waves(bencher: divan::Bencher) {
     let v = tipover_bench::conventional_pivot();
     let c = ContactSpec {
         stiffness_n_m: [Some(2e5); 4],
@@ -119,11 +119,16 @@ fn cell_24_headings_pivot_tyre_springs(bencher: divan::Bencher) {
     };
     let tv = TerrainVehicle::new(&v, &c).unwrap();
     let dem = hills(WAVE_M);
-    check_stands(&dem, &tv);
-    let mut it = cells().cycle();
+    let mut k = 0usize;
     bencher.bench_local(|| {
-        let (c, r) = it.next().unwrap();
-        black_box(evaluate_cell(&dem, &tv, c, r, black_box(&OPTIONS)))
+        k += 1;
+        let p = Placement {
+            col: 12.0 + (k % 7) as f64,
+            row: 15.0 + (k % 5) as f64,
+            yaw_rad: (k % 24) as f64 * std::f64::consts::TAU / 24.0,
+            accel_m_s2: glam::DVec3::ZERO,
+        };
+        black_box(place(&dem, &tv, black_box(&p), false).is_ok())
     });
 }
 

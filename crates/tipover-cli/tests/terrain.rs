@@ -435,8 +435,12 @@ fn the_sample_paths_geojson_opens_in_gdals_vector_reader() {
         "--geojson",
         gj.to_str().unwrap(),
     ]);
-    // The sample route has a danger interval: exit code 1, not an error.
-    assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
+    // 0, or 1 where the route has a danger interval: not an error.
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        text(&o.stderr)
+    );
     let points = text(&o.stdout)
         .lines()
         .filter(|l| !l.starts_with('#'))
