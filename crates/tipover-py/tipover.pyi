@@ -231,3 +231,35 @@ class Monitor:
         lists ``reason``, ``fault``, ``degraded``."""
     @property
     def duplicates(self) -> int: ...
+
+def riskmap_depth(vehicle: Vehicle, cell_size: float) -> int:
+    """How many cells a block needs around it so that every cell's vehicle
+    (at all headings) stands on heights inside the block: the ``depth`` for
+    ``dask.array.map_overlap``. ``cell_size`` in m."""
+
+def riskmap_block(
+    vehicle: Vehicle,
+    heights: ArrayLike,
+    cell_size: float,
+    headings: int = 24,
+    speed: float = 0.0,
+    turn_radius: Optional[float] = None,
+) -> dict[str, Any]:
+    """The risk map of a block of a projected elevation model, as the bands
+    of ``tipover riskmap``.
+
+    ``heights`` is a 2-D array (rows, columns; row 0 north; m; NaN nodata)
+    on square cells of ``cell_size`` m. The vehicle's rear axle centre is
+    put at each cell's centre, at ``headings`` headings from east
+    anticlockwise, and optionally driving a turn of ``turn_radius`` m at
+    ``speed`` m/s either way.
+
+    Returns arrays shaped like ``heights``: ``margin_deg`` (smallest tilt
+    margin over the headings, deg), ``bearing_deg`` (heading where it
+    occurs, anticlockwise from east, deg), ``si_min`` (smallest SI,
+    percent), ``status`` (int8: 0 stands, 1 cannot stand, 2 no data, 3 held
+    by friction, 4 no answer from the statics core). A cell's numbers
+    depend only on the heights within ``riskmap_depth`` cells of it, bit for
+    bit, so a map computed block by block with that overlap equals the
+    whole one (examples/python/riskmap_dask.py)."""
+

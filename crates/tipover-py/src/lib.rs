@@ -24,6 +24,7 @@ use tipover_lib::scenarios::batch::{BatchError, CircleBatch, PhiAxes, SlopeGravi
 use tipover_lib::scenarios::circle::{CircleSetup, Motion};
 
 mod monitor;
+mod riskmap;
 
 create_exception!(
     tipover,
@@ -111,6 +112,8 @@ pub(crate) fn value_error(msg: impl Into<String>) -> PyErr {
 #[derive(Debug)]
 pub struct Vehicle {
     pub(crate) file: VehicleFile,
+    /// The vehicle file's text, for pickling (to Dask workers).
+    text: String,
 }
 
 impl Vehicle {
@@ -122,7 +125,10 @@ impl Vehicle {
             )));
         }
         tipover_lib::file::parse_vehicle(text)
-            .map(|file| Self { file })
+            .map(|file| Self {
+                file,
+                text: text.to_string(),
+            })
             .map_err(|e| VehicleError::new_err(format!("{origin}: {e}")))
     }
 
@@ -181,6 +187,13 @@ impl Vehicle {
         let text = toml::to_string(&toml::Value::Table(table))
             .map_err(|e| VehicleError::new_err(format!("vehicle dictionary: {e}")))?;
         Self::parse("vehicle dictionary", &text)
+    }
+
+    /// Pickled as its vehicle file's text (so that it can go to Dask
+    /// workers in other processes).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let from_toml = py.get_type::<Vehicle>().getattr("from_toml")?;
+        Ok((from_toml, (self.text.clone(),)))
     }
 
     /// The vehicle's name.
@@ -1351,6 +1364,10 @@ fn tipover(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(static_overturn, m)?)?;
     m.add_function(wrap_pyfunction!(platform, m)?)?;
     m.add_function(wrap_pyfunction!(circle_support, m)?)?;
+    m.add_function(wrap_pyfunction!(riskmap::riskmap_block, m)?)?;
+    m.add_function(wrap_pyfunction!(riskmap::riskmap_depth, m)?)?;
+    m.add_function(wrap_pyfunction!(riskmap::riskmap_band, m)?)?;
+    m.add_function(wrap_pyfunction!(riskmap::riskmap_dask, m)?)?;
     m.add("EDGE_NAMES", PyTuple::new(py, EDGE_NAMES)?)?;
     m.add("SUPPORT_NAMES", PyTuple::new(py, SUPPORT_NAMES)?)?;
     m.add("PART_NAMES", PyTuple::new(py, PART_NAMES)?)?;

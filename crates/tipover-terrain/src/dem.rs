@@ -186,6 +186,14 @@ impl DemBuilder {
         }
     }
 
+    /// The builder with heights stored relative to `base_m` (otherwise the
+    /// first height set): blocks of one raster given the same base store
+    /// the same numbers.
+    pub fn with_base(mut self, base_m: f64) -> Self {
+        self.base_m = Some(base_m);
+        self
+    }
+
     /// Set cell (col, row) to `value` in the file's unit; `None` or a value
     /// that is not finite is nodata.
     #[inline]
@@ -281,13 +289,35 @@ impl Dem {
     /// nodata or the point is outside the centres' extent.
     #[inline]
     pub fn bilinear(&self, col: f64, row: f64) -> Option<(f64, f64, f64)> {
-        let (mx, my) = ((self.cols - 1) as f64, (self.rows - 1) as f64);
-        if !(col >= 0.0 && row >= 0.0 && col <= mx && row <= my) {
+        self.bilinear_near(0, 0, col, row)
+    }
+
+    /// [`Dem::bilinear`] at cell (`col0` + `dc`, `row0` + `dr`): the
+    /// fractional part is taken from the offsets alone, so the result does
+    /// not depend on where the raster's origin is (a block of a larger
+    /// raster gives the same numbers as the whole, bit for bit).
+    #[inline]
+    pub fn bilinear_near(&self, col0: i64, row0: i64, dc: f64, dr: f64) -> Option<(f64, f64, f64)> {
+        if !(dc.is_finite() && dr.is_finite()) || self.cols < 2 || self.rows < 2 {
             return None;
         }
-        let i = (col.floor() as usize).min(self.cols - 2);
-        let j = (row.floor() as usize).min(self.rows - 2);
-        let (fx, fy) = (col - i as f64, row - j as f64);
+        let (fc, fr) = (dc.floor(), dr.floor());
+        let (mut i, mut j) = (col0 + fc as i64, row0 + fr as i64);
+        let (mut fx, mut fy) = (dc - fc, dr - fr);
+        let (last_c, last_r) = (self.cols as i64 - 1, self.rows as i64 - 1);
+        // The last centre belongs to the cell before it.
+        if i == last_c && fx == 0.0 {
+            i -= 1;
+            fx = 1.0;
+        }
+        if j == last_r && fy == 0.0 {
+            j -= 1;
+            fy = 1.0;
+        }
+        if !(i >= 0 && j >= 0 && i < last_c && j < last_r) {
+            return None;
+        }
+        let (i, j) = (i as usize, j as usize);
         let at = |i: usize, j: usize| self.rel_m[j * self.cols + i] as f64;
         let (h00, h10, h01, h11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
         if !(h00.is_finite() && h10.is_finite() && h01.is_finite() && h11.is_finite()) {

@@ -56,9 +56,14 @@ impl Site {
     /// Height and gradient (dz/dx east, dz/dy north) at world `xy`, m.
     #[inline]
     pub fn height_and_gradient(&self, dem: &Dem, xy: DVec2) -> Option<(f64, DVec2)> {
-        let (h, dc, dr) = dem.bilinear(
-            self.col + xy.x / self.m_per_col,
-            self.row + xy.y / self.m_per_row,
+        // Offsets from the site's cell, so that the numbers do not depend on
+        // where the raster begins.
+        let (c0, r0) = (self.col.floor(), self.row.floor());
+        let (h, dc, dr) = dem.bilinear_near(
+            c0 as i64,
+            r0 as i64,
+            (self.col - c0) + xy.x / self.m_per_col,
+            (self.row - r0) + xy.y / self.m_per_row,
         )?;
         Some((h, DVec2::new(dc / self.m_per_col, dr / self.m_per_row)))
     }
