@@ -286,8 +286,19 @@ fn place_unchecked(
             s = State::REFERENCE;
             s.config.position_m.z = top + LOWERING_GAP_M;
         }
-        Solver::new(model, &ground)
+        let solver = Solver::new(model, &ground);
+        let lowered = plane.residual_m > PLANAR_TOL_M;
+        solver
             .solve(&mut s, g)
+            .and_then(|eq| {
+                if lowered {
+                    // Once down, the grips relax and it settles again.
+                    s = solver.relaxed(&s);
+                    solver.solve(&mut s, g)
+                } else {
+                    Ok(eq)
+                }
+            })
             .map_err(|e| match e {
                 EquilibriumError::NoNeighbour { rolls_away, .. } => {
                     PlaceError::NoEquilibrium { rolls_away }

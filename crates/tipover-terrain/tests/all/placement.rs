@@ -213,17 +213,15 @@ fn on_a_gentle_ridge_the_core_gives_the_analytic_margins() {
     assert!(roll.abs() < RIGID_CONTACT_TOL_RAD, "{roll}");
 }
 
-/// Known failure of the statics core, not of the terrain: when a tyre
-/// first touches with one end of its contact segment and the other end
-/// above the ground, the anchors of its tangential spring are both set on
-/// the ground and the centre of pressure jumps from mid-segment to the
-/// touching end carrying half the lifted end's gap as a tangential
-/// stretch (`update_anchors` in mechanics/equilibrium.rs). On sloped
-/// contacts that stretch has a tangential part, so the tyres are locked
-/// against each other: on a 10 % ridge the loads add up to about 100 times
-/// the weight and the roll margin is 0.015 degree off (on a 1 % ridge the
-/// loads are 33 % over, the margins right). This test fails when that is
-/// fixed: then set the flag to false.
+/// Known failure of the statics core, not of the terrain. On a 10 % ridge
+/// the loads now carry the weight (1.005 of it: the faces' tilt). Before,
+/// they added up to 1.8 times the weight, when the tyres, gripped where each
+/// first touched as the vehicle was lowered, were pressed against each other
+/// by the settling; placement now relaxes the grips once down and settles
+/// again (`Solver::relaxed`). The roll and the roll margin are still
+/// 5.5e-5 rad (0.003 degree) off the analytic answer, three times the
+/// rigid contacts' 1e-3 degree, cause not found. This test fails when that
+/// is fixed: then set the flag to false.
 const RIDGE_KNOWN_FAILURE: bool = true;
 
 #[test]

@@ -815,6 +815,28 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         }
     }
 
+    /// `state` with every gripping tyre's anchors moved to where it touches
+    /// now, its tangential spring unstretched: a vehicle set down on uneven
+    /// ground, its grips relaxed once it has settled (lowering it grips each
+    /// tyre where it first touches, and the settling after would press the
+    /// tyres against each other).
+    pub fn relaxed(&self, state: &State) -> State {
+        let mut s = *state;
+        let c = s.config;
+        for i in 0..4 {
+            if s.anchors.tyres[i].is_none() {
+                continue;
+            }
+            let zb = body_rotation(self.model, &c, self.model.tyres[i].body).z_axis;
+            let (Ok(g0), Ok(g1)) = (self.end_geom(&c, i, 0, zb), self.end_geom(&c, i, 1, zb))
+            else {
+                continue;
+            };
+            s.anchors.tyres[i] = Some([g0.q, g1.q]);
+        }
+        s
+    }
+
     /// Settle on the ground under `g` from the reference configuration.
     pub fn settle(&self, g: DVec3) -> Result<Equilibrium, EquilibriumError> {
         let mut s = State::REFERENCE;
