@@ -9,7 +9,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::heatmap::CircleGrid;
 use crate::key::{self, Symbol};
-use crate::{all_finite, bad, text, Drawn, Figure, PlotError, FONT, SERIES};
+use crate::{all_finite, bad, text, Drawn, Figure, PlotError, SERIES};
 
 /// A published value to mark on the curves.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -110,20 +110,7 @@ impl Figure for PhiCurves {
             .y_label_area_size(70)
             .build_cartesian_2d(x0..x1, y0..y1)
             .drawn()?;
-        chart
-            .configure_mesh()
-            .x_desc("angular position φ (°)")
-            .y_desc("SI_roll (%)")
-            .x_labels(0)
-            .y_labels(12)
-            .label_style((FONT, text::TICK))
-            .axis_desc_style((FONT, text::LABEL))
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .light_line_style(WHITE.mix(0.0))
-            .bold_line_style(BLACK.mix(0.12))
-            .draw()
-            .drawn()?;
+        crate::line_chart_mesh(&mut chart, "angular position φ (°)", "SI_roll (%)", 0, 12)?;
         angle_axis(full, &mut chart, true)?;
         // The tipping line.
         chart

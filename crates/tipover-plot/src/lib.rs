@@ -191,6 +191,35 @@ pub(crate) fn titled<DB: DrawingBackend>(
         .drawn()
 }
 
+/// The axes of a line chart: descriptions, `x_labels` and `y_labels`
+/// ticks labelled in whole numbers, and a faint grid at the ticks.
+pub(crate) fn line_chart_mesh<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    x_desc: &str,
+    y_desc: &str,
+    x_labels: usize,
+    y_labels: usize,
+) -> Result<(), PlotError> {
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_labels(x_labels)
+        .y_labels(y_labels)
+        .label_style((FONT, text::TICK))
+        .axis_desc_style((FONT, text::LABEL))
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .light_line_style(WHITE.mix(0.0))
+        .bold_line_style(BLACK.mix(0.12))
+        .draw()
+        .drawn()
+}
+
 /// Font family name the embedded font is registered under.
 pub(crate) const FONT: &str = "sans-serif";
 

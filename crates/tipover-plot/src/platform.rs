@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::key::{self, Symbol};
-use crate::{all_finite, bad, text, Drawn, Figure, PlotError, FONT, SERIES};
+use crate::{all_finite, bad, Drawn, Figure, PlotError, SERIES};
 
 /// Loads against tilt, four wheels, with the events marked.
 #[derive(Clone, Debug, PartialEq)]
@@ -69,20 +69,7 @@ impl Figure for PlatformLoads {
             .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, 0.0..y1)
             .drawn()?;
-        chart
-            .configure_mesh()
-            .x_desc("platform tilt (°)")
-            .y_desc("wheel load (N)")
-            .x_labels(10)
-            .y_labels(10)
-            .label_style((FONT, text::TICK))
-            .axis_desc_style((FONT, text::LABEL))
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .light_line_style(WHITE.mix(0.0))
-            .bold_line_style(BLACK.mix(0.12))
-            .draw()
-            .drawn()?;
+        crate::line_chart_mesh(&mut chart, "platform tilt (°)", "wheel load (N)", 10, 10)?;
         let mut entries = Vec::new();
         for (k, name) in WHEELS.iter().enumerate() {
             let colour = SERIES[k];

@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::key::{self, Symbol};
-use crate::{all_finite, bad, text, Drawn, Figure, PlotError, FONT, SERIES};
+use crate::{all_finite, bad, Drawn, Figure, PlotError, SERIES};
 
 /// The indices along a path.
 #[derive(Clone, Debug, PartialEq)]
@@ -102,20 +102,13 @@ impl Figure for PathProfile {
                     .map(|&(a, b)| Rectangle::new([(a - pad, y0), (b + pad, y1)], DANGER.filled())),
             )
             .drawn()?;
-        chart
-            .configure_mesh()
-            .x_desc("distance along the path (m)")
-            .y_desc("stability index (%)")
-            .x_labels(10)
-            .y_labels(7)
-            .label_style((FONT, text::TICK))
-            .axis_desc_style((FONT, text::LABEL))
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .light_line_style(WHITE.mix(0.0))
-            .bold_line_style(BLACK.mix(0.12))
-            .draw()
-            .drawn()?;
+        crate::line_chart_mesh(
+            &mut chart,
+            "distance along the path (m)",
+            "stability index (%)",
+            10,
+            7,
+        )?;
         let clamp = |v: f64| v.clamp(y0, y1);
         for (k, series) in [&self.si_roll, &self.si_pitch].into_iter().enumerate() {
             // Lines broken where there is no value.
