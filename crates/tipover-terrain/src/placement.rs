@@ -288,24 +288,27 @@ fn place_unchecked(
         }
         let solver = Solver::new(model, &ground);
         let lowered = plane.residual_m > PLANAR_TOL_M;
-        solver
-            .solve(&mut s, g)
-            .and_then(|eq| {
-                if lowered {
-                    // Once down, the grips relax and it settles again.
+        let result = if lowered {
+            // Set down with its brakes on (so that it does not roll off on
+            // the wheels that touch first); once down, the grips relax and
+            // it settles with its wheels' own conditions.
+            Solver::new(model, &ground)
+                .braked()
+                .solve(&mut s, g)
+                .and_then(|_| {
                     s = solver.relaxed(&s);
                     solver.solve(&mut s, g)
-                } else {
-                    Ok(eq)
-                }
-            })
-            .map_err(|e| match e {
-                EquilibriumError::NoNeighbour { rolls_away, .. } => {
-                    PlaceError::NoEquilibrium { rolls_away }
-                }
-                EquilibriumError::Gravity => PlaceError::Gravity,
-                EquilibriumError::OffGround => PlaceError::NoGround,
-            })
+                })
+        } else {
+            solver.solve(&mut s, g)
+        };
+        result.map_err(|e| match e {
+            EquilibriumError::NoNeighbour { rolls_away, .. } => {
+                PlaceError::NoEquilibrium { rolls_away }
+            }
+            EquilibriumError::Gravity => PlaceError::Gravity,
+            EquilibriumError::OffGround => PlaceError::NoGround,
+        })
     };
     let attitude = |r: DMat3| {
         let w = frame.axes * r;

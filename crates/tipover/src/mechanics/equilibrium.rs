@@ -114,6 +114,9 @@ pub struct Equilibrium {
     pub tangential_n: [DVec3; 4],
     /// Spring compression per end, m.
     pub compression_m: [[f64; 2]; 4],
+    /// The ground's normal under each end (where its spring's axis meets
+    /// the ground).
+    pub end_normals: [[DVec3; 2]; 4],
     /// Each tyre's radial spring force (along the wheel's vertical axis), N.
     pub radial_n: [f64; 4],
     /// Which tyres carry no load.
@@ -241,6 +244,8 @@ pub struct Solver<'a, G: ?Sized> {
     k_stop: f64,
     /// The joint held at this angle, rad (leading a mechanism step by step).
     held_joint_rad: Option<f64>,
+    /// Every wheel held as if braked (a vehicle set down with its brakes on).
+    braked: bool,
     ramp_m: [f64; 4],
     /// A body turned this far from the start has left it, rad.
     excursion_rad: f64,
@@ -425,6 +430,7 @@ struct Detail {
     /// Each end's spring force, N: positive where it presses.
     spring_n: [[f64; 2]; 4],
     compression_m: [[f64; 2]; 4],
+    normals: [[DVec3; 2]; 4],
     tangential_n: [DVec3; 4],
     body_cg_m: [DVec3; 2],
 }
@@ -456,6 +462,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             fd_step_m: (FD_STEP * l).min(FD_PER_ONSET * narrowest),
             k_stop: w * l / super::model::RIGID_DEFLECTION,
             held_joint_rad: None,
+            braked: false,
             ramp_m,
             excursion_rad: MAX_EXCURSION_RAD,
             travel: MAX_TRAVEL,
@@ -477,6 +484,24 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     pub(crate) fn with_joint_held(mut self, q: Option<f64>) -> Self {
         self.held_joint_rad = q;
         self
+    }
+
+    /// The same solver with every wheel held as if braked: a vehicle set
+    /// down on uneven ground with its brakes on, so that it does not roll
+    /// off on the wheels that touch first before the others do (then
+    /// [`Solver::relaxed`] and a solve with the wheels' own conditions).
+    pub fn braked(mut self) -> Self {
+        self.braked = true;
+        self
+    }
+
+    /// Tyre `i`'s tangential condition in this solver.
+    fn wheels(&self, i: usize) -> Wheels {
+        if self.braked {
+            Wheels::Braked
+        } else {
+            self.model.tyres[i].wheels
+        }
     }
 
     /// The model.
@@ -597,6 +622,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             let zb = rots[b].z_axis;
             for e in 0..2 {
                 geo[i][e] = self.end_geom(c, i, e, zb)?;
+                detail.normals[i][e] = geo[i][e].n;
             }
             let s = [geo[i][0].s, geo[i][1].s];
             detail.compression_m[i] = s;
@@ -633,7 +659,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             let k = self.k_t[i];
             acc.e += 0.5 * k * ec * ec;
             tang[i] -= across * (k * ec);
-            if tyre.wheels == Wheels::Braked {
+            if self.wheels(i) == Wheels::Braked {
                 acc.e += 0.5 * k * ea * ea;
                 tang[i] -= along * (k * ea);
             }
@@ -642,7 +668,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         for axle in 0..2 {
             let (li, ri) = (2 * axle, 2 * axle + 1);
             let both = state.anchors.tyres[li].is_some() && state.anchors.tyres[ri].is_some();
-            if m.tyres[li].wheels == Wheels::Differential && both {
+            if self.wheels(li) == Wheels::Differential && both {
                 let sigma = frame[li].2 + frame[ri].2;
                 let kd = self.k_t[li].min(self.k_t[ri]);
                 acc.e += 0.5 * kd * sigma * sigma;
@@ -781,14 +807,14 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             let f = n.cross(tangent(rot * tyre.lateral, n));
             let along = (pc - (a[0] * (1.0 - lam) + a[1] * lam)).dot(f);
             rolled[i] = (along, f);
-            if tyre.wheels == Wheels::Rolling {
+            if self.wheels(i) == Wheels::Rolling {
                 a[0] += f * along;
                 a[1] += f * along;
             }
         }
         for axle in 0..2 {
             let (li, ri) = (2 * axle, 2 * axle + 1);
-            if m.tyres[li].wheels != Wheels::Differential {
+            if self.wheels(li) != Wheels::Differential {
                 continue;
             }
             match (touching[li], touching[ri]) {
@@ -1159,6 +1185,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             end_loads_n: d.end_loads_n,
             tangential_n: d.tangential_n,
             compression_m: d.compression_m,
+            end_normals: d.normals,
             radial_n: core::array::from_fn(|i| d.spring_n[i][0] + d.spring_n[i][1]),
             lifted,
             released,

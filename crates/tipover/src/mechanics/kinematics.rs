@@ -5,11 +5,8 @@
 use glam::DVec3;
 
 use super::equilibrium::{body_rotation, world, Config};
-use super::linalg::{add_outer, null_space, Mat7, Vec7, N};
+use super::linalg::{null_basis, Rows, Vec7, N};
 use super::model::{Model, Wheels};
-
-/// Relative size below which a Gram matrix's eigenvalue is taken as zero.
-pub(crate) const NULL_TOL: f64 = 1e-10;
 
 /// The row of `dir . v(p)` for a point `p` (world) of body `body`, in the
 /// scaled coordinates of the solver (rotations times the length `l`).
@@ -27,37 +24,37 @@ pub(crate) fn row(model: &Model, c: &Config, body: usize, p: DVec3, dir: DVec3) 
     r
 }
 
-/// Gram matrix of the rows that hold tyre `i`'s point `p` on flat ground
-/// (normal `n`): the normal condition and the tangential condition of its
-/// wheels. A differential adds its rolling condition separately.
-pub(crate) fn add_contact(g: &mut Mat7, model: &Model, c: &Config, i: usize, p: DVec3, n: DVec3) {
+/// The tangential rows of tyre `i` gripping at `p` on ground of normal
+/// `n`: sideways, and for a braked wheel along its rolling direction too.
+/// A differential adds its rolling condition separately
+/// ([`differential_row`]).
+pub(crate) fn grip_rows(
+    model: &Model,
+    c: &Config,
+    i: usize,
+    p: DVec3,
+    n: DVec3,
+) -> ([Vec7; 2], usize) {
     let t = &model.tyres[i];
-    add_outer(g, &row(model, c, t.body, p, n), 1.0);
     let rot = body_rotation(model, c, t.body);
     let lat = rot * t.lateral;
     let lat = (lat - n * lat.dot(n)).normalize();
+    let side = row(model, c, t.body, p, lat);
     match t.wheels {
-        Wheels::Braked => {
-            let fwd = n.cross(lat);
-            add_outer(g, &row(model, c, t.body, p, lat), 1.0);
-            add_outer(g, &row(model, c, t.body, p, fwd), 1.0);
-        }
-        Wheels::Rolling | Wheels::Differential => {
-            add_outer(g, &row(model, c, t.body, p, lat), 1.0);
-        }
+        Wheels::Braked => ([side, row(model, c, t.body, p, n.cross(lat))], 2),
+        Wheels::Rolling | Wheels::Differential => ([side, [0.0; N]], 1),
     }
 }
 
-/// A differential's condition: the rolling of its two wheels (at `pl`,
-/// `pr`) sums to zero.
-pub(crate) fn add_differential(
-    g: &mut Mat7,
+/// A differential's condition: the rolling of its two wheels (at `pts`)
+/// sums to zero.
+pub(crate) fn differential_row(
     model: &Model,
     c: &Config,
     axle: usize,
     pts: [DVec3; 2],
     n: DVec3,
-) {
+) -> Vec7 {
     let mut r = [0.0; N];
     for (k, p) in pts.into_iter().enumerate() {
         let t = &model.tyres[2 * axle + k];
@@ -69,7 +66,7 @@ pub(crate) fn add_differential(
             *x += y;
         }
     }
-    add_outer(g, &r, 1.0);
+    r
 }
 
 /// True when the vehicle's joint can act only through friction: in the
@@ -86,7 +83,7 @@ pub fn joint_held_by_friction(model: &Model) -> bool {
     let n = DVec3::Z;
     let dof = model.dof();
     for released in 0..4 {
-        let mut g: Mat7 = [[0.0; N]; N];
+        let mut rows = Rows::EMPTY;
         for i in 0..4 {
             if i == released {
                 continue;
@@ -96,13 +93,15 @@ pub fn joint_held_by_friction(model: &Model) -> bool {
             // Only a braked wheel's grip counts as friction holding the
             // joint; a rolling or differential wheel lets it move (a steered
             // wheel's sideways grip gives way as the tyre deflects).
+            rows.push(row(model, &c, t.body, p, n));
             if t.wheels == Wheels::Braked {
-                add_contact(&mut g, model, &c, i, p, n);
-            } else {
-                add_outer(&mut g, &row(model, &c, t.body, p, n), 1.0);
+                let (grip, k) = grip_rows(model, &c, i, p, n);
+                for r in &grip[..k] {
+                    rows.push(*r);
+                }
             }
         }
-        let (basis, count) = null_space(&g, dof, NULL_TOL);
+        let (basis, count) = null_basis(rows.as_slice(), dof);
         if basis[..count].iter().any(|v| v[6].abs() > 1e-6) {
             return false;
         }

@@ -106,38 +106,101 @@ pub(crate) fn eigen_sym(g: &Mat7, n: usize) -> (Vec7, [Vec7; N]) {
     (vals, vecs)
 }
 
-/// Null space of the symmetric positive semi-definite `g` (a Gram matrix
-/// A^T A of constraint rows) over the first `n` coordinates: eigenvectors
-/// whose eigenvalue is below `tol` times the largest. Returns the basis
-/// (orthonormal) and its size.
-pub(crate) fn null_space(g: &Mat7, n: usize, tol: f64) -> ([Vec7; N], usize) {
-    let (vals, vecs) = eigen_sym(g, n);
-    let largest = vals[..n].iter().copied().fold(0.0, f64::max);
-    let mut basis = [[0.0; N]; N];
-    let mut count = 0;
-    for j in 0..n {
-        if vals[j] <= tol * largest.max(1e-300) {
-            basis[count] = vecs[j];
-            count += 1;
+/// Most rows a [`Rows`] holds.
+pub(crate) const MAX_ROWS: usize = 40;
+
+/// Rows of linear conditions on the generalised velocities (no allocation).
+#[derive(Clone, Copy)]
+pub(crate) struct Rows {
+    r: [Vec7; MAX_ROWS],
+    n: usize,
+}
+
+impl Rows {
+    pub(crate) const EMPTY: Rows = Rows {
+        r: [[0.0; N]; MAX_ROWS],
+        n: 0,
+    };
+
+    /// Add a row (rows beyond [`MAX_ROWS`] are a caller's bug: debug
+    /// builds assert, release builds drop them).
+    pub(crate) fn push(&mut self, row: Vec7) {
+        debug_assert!(self.n < MAX_ROWS);
+        if self.n < MAX_ROWS {
+            self.r[self.n] = row;
+            self.n += 1;
         }
+    }
+
+    pub(crate) fn as_slice(&self) -> &[Vec7] {
+        &self.r[..self.n]
+    }
+}
+
+/// A row is independent of the ones before it when what is left of it
+/// after their part is taken off is above this fraction of the longest row
+/// (a singular value of about 1e-5 of the largest).
+pub(crate) const RANK_TOL: f64 = 1e-5;
+
+/// Orthonormal basis of the motions (over the first `n` coordinates) that
+/// every row of `rows` leaves at zero: the null space, by Gram-Schmidt
+/// (twice, for rounding) on the rows, then on the unit vectors, each time
+/// the one with most left. Returns the basis and its size.
+pub(crate) fn null_basis(rows: &[Vec7], n: usize) -> ([Vec7; N], usize) {
+    let mut q = [[0.0; N]; N];
+    let mut rank = 0;
+    let longest = rows.iter().map(|r| dot(r, r)).fold(0.0f64, f64::max);
+    let floor = RANK_TOL * libm::sqrt(longest);
+    let take_off = |v: &mut Vec7, basis: &[Vec7]| {
+        for _ in 0..2 {
+            for b in basis {
+                let d = dot(v, b);
+                for (x, y) in v.iter_mut().zip(b) {
+                    *x -= d * y;
+                }
+            }
+        }
+    };
+    for r in rows {
+        if rank == n {
+            break;
+        }
+        let mut v = *r;
+        for x in v.iter_mut().skip(n) {
+            *x = 0.0;
+        }
+        take_off(&mut v, &q[..rank]);
+        let len = libm::sqrt(dot(&v, &v));
+        if len > floor && len > 0.0 {
+            for x in v.iter_mut() {
+                *x /= len;
+            }
+            q[rank] = v;
+            rank += 1;
+        }
+    }
+    let mut basis = [[0.0; N]; N];
+    let count = n - rank;
+    for k in 0..count {
+        let mut best = ([0.0; N], 0.0);
+        for i in 0..n {
+            let mut v = [0.0; N];
+            v[i] = 1.0;
+            take_off(&mut v, &q[..rank]);
+            take_off(&mut v, &basis[..k]);
+            let len = dot(&v, &v);
+            if len > best.1 {
+                best = (v, len);
+            }
+        }
+        let len = libm::sqrt(best.1);
+        basis[k] = best.0.map(|x| x / len);
     }
     (basis, count)
 }
 
 pub(crate) fn dot(a: &Vec7, b: &Vec7) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// Add the outer product `w r r^T` to `g`.
-pub(crate) fn add_outer(g: &mut Mat7, r: &Vec7, w: f64) {
-    for i in 0..N {
-        if r[i] == 0.0 {
-            continue;
-        }
-        for j in 0..N {
-            g[i][j] += w * r[i] * r[j];
-        }
-    }
 }
 
 #[cfg(test)]
@@ -163,11 +226,14 @@ mod tests {
     }
 
     #[test]
-    fn null_space_of_two_rows_in_three_dimensions_is_their_cross_product() {
-        let mut g = [[0.0; N]; N];
-        add_outer(&mut g, &[1.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0], 1.0);
-        add_outer(&mut g, &[0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0], 1.0);
-        let (basis, count) = null_space(&g, 3, 1e-12);
+    fn null_basis_of_two_rows_in_three_dimensions_is_their_cross_product() {
+        let rows = [
+            [1.0, 2.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+            // Dependent on the two before: adds nothing.
+            [1.0, 3.0, 1.0, 0.0, 0.0, 0.0, 0.0],
+        ];
+        let (basis, count) = null_basis(&rows, 3);
         assert_eq!(count, 1);
         let want = [2.0, -1.0, 1.0];
         let norm = 6f64.sqrt();
@@ -176,5 +242,11 @@ mod tests {
         for i in 0..3 {
             assert!((basis[0][i] - sign * want[i] / norm).abs() < 1e-10);
         }
+        // No rows: the whole space; rows spanning it: nothing.
+        assert_eq!(null_basis(&[], 7).1, 7);
+        let full: Vec<Vec7> = (0..7)
+            .map(|i| core::array::from_fn(|j| if j <= i { 1.0 } else { 0.0 }))
+            .collect();
+        assert_eq!(null_basis(&full, 7).1, 0);
     }
 }
