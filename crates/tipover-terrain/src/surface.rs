@@ -216,9 +216,12 @@ impl Ground for LocalGround<'_> {
         self.hit(xy).map(|(t, _)| t)
     }
     fn normal(&self, xy: DVec2) -> Option<DVec3> {
-        let (_, g) = self.hit(xy)?;
+        self.height_and_normal(xy).map(|(_, n)| n)
+    }
+    fn height_and_normal(&self, xy: DVec2) -> Option<(f64, DVec3)> {
+        let (t, g) = self.hit(xy)?;
         let n = DVec3::new(-g.x, -g.y, 1.0).normalize();
-        Some(self.frame.to_local(n))
+        Some((t, self.frame.to_local(n)))
     }
 }
 

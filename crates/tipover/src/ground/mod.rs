@@ -29,6 +29,12 @@ pub trait Ground {
     fn height_m(&self, xy: DVec2) -> Option<f64>;
     /// Unit normal of the surface at `xy`, pointing up (z > 0).
     fn normal(&self, xy: DVec2) -> Option<DVec3>;
+    /// Height and normal at `xy` together, the same numbers as
+    /// [`Ground::height_m`] and [`Ground::normal`] (a ground that finds both
+    /// in one lookup overrides it).
+    fn height_and_normal(&self, xy: DVec2) -> Option<(f64, DVec3)> {
+        Some((self.height_m(xy)?, self.normal(xy)?))
+    }
     /// True when the surface is the plane z = 0 everywhere: the rigid-plane
     /// closed forms apply.
     fn is_flat(&self) -> bool {
@@ -42,6 +48,9 @@ impl<G: Ground + ?Sized> Ground for &G {
     }
     fn normal(&self, xy: DVec2) -> Option<DVec3> {
         (**self).normal(xy)
+    }
+    fn height_and_normal(&self, xy: DVec2) -> Option<(f64, DVec3)> {
+        (**self).height_and_normal(xy)
     }
     fn is_flat(&self) -> bool {
         (**self).is_flat()

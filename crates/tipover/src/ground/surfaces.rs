@@ -221,6 +221,10 @@ impl Ground for HeightField<'_> {
         self.height_and_gradient(xy)
             .map(|(_, g)| normal_of_gradient(g))
     }
+    fn height_and_normal(&self, xy: DVec2) -> Option<(f64, DVec3)> {
+        self.height_and_gradient(xy)
+            .map(|(h, g)| (h, normal_of_gradient(g)))
+    }
 }
 
 /// The shape of an obstacle.

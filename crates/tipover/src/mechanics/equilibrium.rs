@@ -547,7 +547,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         let tyre = &m.tyres[i];
         let p = world(m, c, tyre.body, tyre.ends_m[e]);
         let xy = p.truncate();
-        let (Some(h), Some(n)) = (self.ground.height_m(xy), self.ground.normal(xy)) else {
+        let Some((h, n)) = self.ground.height_and_normal(xy) else {
             return Err(EquilibriumError::OffGround);
         };
         let cz = n.dot(zb).max(0.1);
