@@ -259,6 +259,7 @@ fn jumped(
         return Err(EquilibriumError::NoNeighbour {
             rolls_away,
             turned_rad: turned,
+            stuck: false,
         });
     }
     Ok(eq)
@@ -525,6 +526,7 @@ pub fn overturn<G: Ground + ?Sized>(
                         Err(EquilibriumError::NoNeighbour {
                             rolls_away,
                             turned_rad,
+                            ..
                         }) => {
                             h = mid;
                             last = (rolls_away, turned_rad);
@@ -538,6 +540,7 @@ pub fn overturn<G: Ground + ?Sized>(
                     if let Err(EquilibriumError::NoNeighbour {
                         rolls_away,
                         turned_rad,
+                        ..
                     }) = jumped(solver.solve(&mut st, path.gravity_m_s2(h)), &leq, model)
                     {
                         last = (rolls_away, turned_rad);

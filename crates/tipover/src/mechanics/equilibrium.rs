@@ -169,6 +169,11 @@ pub enum EquilibriumError {
         rolls_away: bool,
         /// How far each body turned from the start before the search stopped, rad.
         turned_rad: [f64; 2],
+        /// The search stopped without converging (it stalled) close to
+        /// where it started (turned by less than [`STUCK_RAD`], carried
+        /// less than [`STUCK_TRAVEL`] of its length): it did not run off,
+        /// so the core cannot say whether the vehicle stands there or not.
+        stuck: bool,
     },
 }
 
@@ -177,6 +182,13 @@ pub enum EquilibriumError {
 pub const MAX_EXCURSION_RAD: f64 = 0.6;
 /// The vehicle carried this far (in its own lengths) has rolled away.
 pub const MAX_TRAVEL: f64 = 1.0;
+/// A search that stalls having turned less than this, rad, and carried the
+/// vehicle less than [`STUCK_TRAVEL`] of its length, is stuck: it has not
+/// run off (a fall from a standing start turns by more than this before it
+/// slows).
+pub const STUCK_RAD: f64 = 0.05;
+/// See [`STUCK_RAD`].
+pub const STUCK_TRAVEL: f64 = 0.05;
 /// A search that stalls having carried the vehicle less than this (in its
 /// lengths) has not rolled away.
 const ROLL_MIN_TRAVEL: f64 = 1e-8;
@@ -435,6 +447,16 @@ struct Detail {
     body_cg_m: [DVec3; 2],
 }
 
+// By hand: a derive would ask the ground to be `Clone`; the solver holds
+// only a reference to it.
+impl<G: ?Sized> Clone for Solver<'_, G> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<G: ?Sized> Copy for Solver<'_, G> {}
+
 impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     /// A solver for `model` on `ground`.
     pub fn new(model: &'a Model, ground: &'a G) -> Self {
@@ -492,6 +514,15 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     /// [`Solver::relaxed`] and a solve with the wheels' own conditions).
     pub fn braked(mut self) -> Self {
         self.braked = true;
+        self
+    }
+
+    /// The same solver with each tyre's rocking play `factor` (at least 1)
+    /// times wider: a smoother law, whose equilibrium is a start from which
+    /// a search with the true play converges where that play's kink (a
+    /// tyre rocked on and off the edge of its segment) stalls it.
+    pub fn with_play(mut self, factor: f64) -> Self {
+        self.play_m = CAMBER_PLAY * self.model.length_m * factor.max(1.0);
         self
     }
 
@@ -888,6 +919,10 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         let mut follow = true;
         let mut released = [false; 4];
         let mut best = (f64::INFINITY, 0usize);
+        // Which end each loaded tyre bears on (-1, +1; 0 lying flat or
+        // lifted), and whether the last step rocked it over onto the other.
+        let mut side = [0i8; 4];
+        let mut flipped = [false; 4];
         for iter in 0..MAX_ITERATIONS {
             self.update_anchors(state, follow, iter >= COP_SETTLE_ITERATIONS);
             let (e, q, detail) = self.eval(state, g)?;
@@ -899,7 +934,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 best = (gmax, iter);
             } else if iter - best.1 > STALL_ITERATIONS && gmax >= 10.0 * tol {
                 let turned = self.turned(&start, &state.config);
-                return Err(self.ran_off(state, &start, turned));
+                return Err(self.ran_off(state, &start, turned, true));
             }
             if gmax < tol {
                 if self.release_lifted(state, &mut released) {
@@ -982,7 +1017,14 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             // a fall past a lift lowers the energy too, so the line search
             // would take it. The step stops where the first such end
             // reaches the ground; the next one goes on from there.
-            let fraction = self.lift_fraction(state, &detail, &step);
+            for i in 0..4 {
+                let now = self.bearing(&detail, i);
+                flipped[i] = now != 0 && side[i] != 0 && now != side[i];
+                if now != 0 {
+                    side[i] = now;
+                }
+            }
+            let fraction = self.lift_fraction(state, &detail, &step, &flipped);
             if fraction < 1.0 {
                 for x in step.iter_mut() {
                     *x *= fraction;
@@ -1008,7 +1050,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     return Ok(self.finish(state, &detail, iter, released));
                 }
                 let turned = self.turned(&start, &state.config);
-                return Err(self.ran_off(state, &start, turned));
+                return Err(self.ran_off(state, &start, turned, true));
             }
             let moved = self.turned(&before, &state.config)[0]
                 + (state.config.position_m - before.position_m).length() / l;
@@ -1019,36 +1061,75 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 || turned[1] > self.excursion_rad
                 || travel > self.travel
             {
-                return Err(self.ran_off(state, &start, turned));
+                return Err(self.ran_off(state, &start, turned, false));
             }
         }
         let turned = self.turned(&start, &state.config);
-        Err(self.ran_off(state, &start, turned))
+        Err(self.ran_off(state, &start, turned, true))
     }
 
     /// The largest fraction (at most 1) of `step` that keeps every end now
-    /// pressing (by more than its onset) from leaving the ground, the ends'
-    /// compressions taken as linear along the step.
-    fn lift_fraction(&self, state: &State, detail: &Detail, step: &Vec7) -> f64 {
+    /// pressing (by more than its onset) from leaving the ground, and every
+    /// tyre that the last step rocked from one end of its segment onto the
+    /// other (`flipped`) from being rocked back, the ends' compressions
+    /// taken as linear along the step.
+    fn lift_fraction(
+        &self,
+        state: &State,
+        detail: &Detail,
+        step: &Vec7,
+        flipped: &[bool; 4],
+    ) -> f64 {
         let m = self.model;
         let trial = self.apply(&state.config, step);
         let mut fraction = 1.0f64;
         for i in 0..4 {
+            let rocked = flipped[i] && self.bearing(detail, i) != 0;
+            let pressing = |e: usize| {
+                detail.spring_n[i][e] > 0.0 && detail.compression_m[i][e] > self.ramp_m[i]
+            };
+            if !rocked && !pressing(0) && !pressing(1) {
+                continue;
+            }
             let zb = body_rotation(m, &trial, m.tyres[i].body).z_axis;
+            let mut after = [f64::NAN; 2];
             for e in 0..2 {
-                let now = detail.compression_m[i][e];
-                if detail.spring_n[i][e] <= 0.0 || now <= self.ramp_m[i] {
-                    continue;
-                }
                 let Ok(g) = self.end_geom(&trial, i, e, zb) else {
                     continue;
                 };
-                if g.s < 0.0 {
+                after[e] = g.s;
+                let now = detail.compression_m[i][e];
+                if pressing(e) && g.s < 0.0 {
                     fraction = fraction.min(now / (now - g.s));
                 }
             }
+            // A tyre rocked over from one end onto the other by the last
+            // step stops where its segment lies flat, rather than being
+            // rocked back: Newton's model from one end puts the minimum
+            // beyond the other, and the tyre would be rocked back and
+            // forth at the trust region's pace.
+            let half = |s: [f64; 2]| 0.5 * (s[0] - s[1]);
+            let (h0, h1) = (half(detail.compression_m[i]), half(after));
+            if rocked && h1 * h0 < 0.0 && h1.abs() > self.play_m {
+                fraction = fraction.min(h0 / (h0 - h1));
+            }
         }
         fraction
+    }
+
+    /// The end of its contact segment tyre `i` bears on: -1 end 0, +1 end
+    /// 1, 0 lying flat (within twice the play) or lifted.
+    fn bearing(&self, detail: &Detail, i: usize) -> i8 {
+        let s = detail.compression_m[i];
+        let loaded = detail.spring_n[i][0] + detail.spring_n[i][1] > 0.0;
+        let half = 0.5 * (s[0] - s[1]);
+        if !loaded || half.abs() <= 2.0 * self.play_m {
+            0
+        } else if half > 0.0 {
+            -1
+        } else {
+            1
+        }
     }
 
     /// Backtracking along `step` from `state` (energy `e`, gradient `grad`);
@@ -1104,17 +1185,27 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         ]
     }
 
-    fn ran_off(&self, state: &State, start: &Config, turned_rad: [f64; 2]) -> EquilibriumError {
+    /// The failure of a search that ran off from `start` to `state`, or
+    /// (`stalled`) stopped without converging.
+    fn ran_off(
+        &self,
+        state: &State,
+        start: &Config,
+        turned_rad: [f64; 2],
+        stalled: bool,
+    ) -> EquilibriumError {
         // Carried off on its wheels, without turning much for the way it
         // went: rolling away (a wheel may lift as it goes, freeing a
         // differential); otherwise, and when the search stalled where it
-        // started, tipping.
+        // started, tipping (but stuck, the core cannot tell).
         let travel = (state.config.position_m - start.position_m).length() / self.scale();
-        let rolls_away = travel > ROLL_MIN_TRAVEL
-            && turned_rad[0].max(turned_rad[1]) < super::continuation::ROLL_TURN * travel;
+        let turned = turned_rad[0].max(turned_rad[1]);
+        let rolls_away =
+            travel > ROLL_MIN_TRAVEL && turned < super::continuation::ROLL_TURN * travel;
         EquilibriumError::NoNeighbour {
             rolls_away,
             turned_rad,
+            stuck: stalled && turned < STUCK_RAD && travel < STUCK_TRAVEL,
         }
     }
 
