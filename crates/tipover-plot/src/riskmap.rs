@@ -232,7 +232,7 @@ impl Figure for RiskMapPicture {
             ),
             (
                 Symbol::Swatch(HELD),
-                "no answer: held by friction, or no tipping mode from the core".to_string(),
+                "no answer: held by friction, or none from the core".to_string(),
             ),
             (
                 Symbol::Swatch(RGBColor(225, 225, 225)),

@@ -20,7 +20,7 @@ use tipover::measures::modes::modes;
 use tipover::measures::stability::{EdgeSide, StabilityError};
 use tipover::mechanics::equilibrium::State;
 use tipover::mechanics::kinematics::joint_held_by_friction;
-use tipover::mechanics::{ContactSpec, EquilibriumError, Solver};
+use tipover::mechanics::{ContactSpec, Equilibrium, EquilibriumError, Solver};
 use tipover::vehicle::Vehicle;
 use tipover::STANDARD_GRAVITY_M_S2;
 
@@ -32,6 +32,16 @@ use crate::surface::{fit_plane, FittedPlane, LocalFrame, LocalGround, Site};
 /// the terrain, m (a micrometre: about where a rigid contact's spring takes
 /// hold).
 const LOWERING_GAP_M: f64 = 1e-6;
+/// The plays of the tyres' rocking, in multiples of the true one, through
+/// which a search that stalled is led again ([`settle`]).
+const PLAY_HOMOTOPY: [f64; 4] = [1e3, 1e2, 1e1, 1.0];
+/// Times a set-down still stalled is lifted and set down again before it
+/// has no answer (`PlaceError::Stalled`).
+const STALL_RETRIES: usize = 2;
+/// How far such a set-down is lifted before it is set down again, m: less
+/// than a sprung tyre's compression under its load, more than a Newton
+/// step near the kink of the tyre's law.
+const RETRY_LIFT_M: f64 = 2e-3;
 
 /// A vehicle ready to be placed on terrain many times.
 #[derive(Clone, Debug)]
@@ -180,6 +190,10 @@ pub enum PlaceError {
     /// A free joint held by friction alone: no friction-free answer.
     #[error("the free joint is held by friction alone: no friction-free answer")]
     HeldByFriction,
+    /// The core's search for the equilibrium stalled near its start
+    /// without converging: it cannot say whether the vehicle stands.
+    #[error("the statics core's search stalled near its start: no answer")]
+    Stalled,
     /// The acceleration is not finite or the effective gravity does not press onto the ground.
     #[error("the effective gravity must be finite and press the vehicle onto the ground")]
     Gravity,
@@ -292,17 +306,15 @@ fn place_unchecked(
             // Set down with its brakes on (so that it does not roll off on
             // the wheels that touch first); once down, the grips relax and
             // it settles with its wheels' own conditions.
-            Solver::new(model, &ground)
-                .braked()
-                .solve(&mut s, g)
-                .and_then(|_| {
-                    s = solver.relaxed(&s);
-                    solver.solve(&mut s, g)
-                })
+            settle(Solver::new(model, &ground).braked(), &mut s, g).and_then(|_| {
+                s = solver.relaxed(&s);
+                settle(solver, &mut s, g)
+            })
         } else {
-            solver.solve(&mut s, g)
+            settle(solver, &mut s, g)
         };
         result.map_err(|e| match e {
+            EquilibriumError::NoNeighbour { stuck: true, .. } => PlaceError::Stalled,
             EquilibriumError::NoNeighbour { rolls_away, .. } => {
                 PlaceError::NoEquilibrium { rolls_away }
             }
@@ -379,6 +391,44 @@ fn place_unchecked(
         loads: with_loads.then(|| WheelLoads::of(model, &eq, g)),
         method: Method::Core,
     })
+}
+
+/// The equilibrium under `g` reached by `solver` from `s`, which is left
+/// where the search stopped. A search that stalls near its start (Newton
+/// rocking a tyre on and off the edge of its contact segment, where the
+/// tyre's law has its kink, or a tyre on a crease of the terrain) is
+/// started again: first from the same place, led through ever narrower
+/// plays of the tyres' rocking to the true one ([`Solver::with_play`]);
+/// then lifted a little from where it stopped, its grips relaxed, and set
+/// down again. Only a search stuck after all that has no answer.
+fn settle(
+    solver: Solver<'_, LocalGround<'_>>,
+    s: &mut State,
+    g: DVec3,
+) -> Result<Equilibrium, EquilibriumError> {
+    let stuck =
+        |r: &Result<_, _>| matches!(r, Err(EquilibriumError::NoNeighbour { stuck: true, .. }));
+    let start = *s;
+    let mut r = solver.solve(s, g);
+    if !stuck(&r) {
+        return r;
+    }
+    *s = start;
+    for factor in PLAY_HOMOTOPY {
+        r = solver.with_play(factor).solve(s, g);
+        if r.is_err() {
+            break;
+        }
+    }
+    for _ in 0..STALL_RETRIES {
+        if !stuck(&r) {
+            break;
+        }
+        *s = solver.relaxed(s);
+        s.config.position_m.z += RETRY_LIFT_M;
+        r = solver.solve(s, g);
+    }
+    r
 }
 
 impl TerrainVehicle {

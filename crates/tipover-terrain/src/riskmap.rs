@@ -86,7 +86,8 @@ pub enum CellStatus {
     /// A free joint held by friction alone: no friction-free answer.
     HeldByFriction = 3,
     /// The core found an equilibrium but no tipping mode of some class
-    /// (seen with rigid contacts and a joint on uneven ground): no answer.
+    /// (seen with rigid contacts and a joint on uneven ground), or its
+    /// search stalled near the start: no answer.
     NoAnswer = 4,
 }
 
@@ -165,7 +166,9 @@ pub fn evaluate_cell(
                 Err(PlaceError::HeldByFriction) => {
                     return CellRisk::only(CellStatus::HeldByFriction)
                 }
-                Err(PlaceError::NoMode(_)) => return CellRisk::only(CellStatus::NoAnswer),
+                Err(PlaceError::NoMode(_)) | Err(PlaceError::Stalled) => {
+                    return CellRisk::only(CellStatus::NoAnswer)
+                }
                 Err(_) => return CellRisk::only(CellStatus::CannotStand),
             }
         }

@@ -146,6 +146,7 @@ fn status(r: &Result<tipover_terrain::placement::Standing, PlaceError>) -> &'sta
         Err(PlaceError::HeldByFriction) => "held-by-friction",
         Err(PlaceError::Gravity) => "gravity-off-ground",
         Err(PlaceError::NoMode(_)) => "no-tipping-mode",
+        Err(PlaceError::Stalled) => "no-answer-stalled",
     }
 }
 
@@ -412,11 +413,11 @@ pub fn run(args: &Args) -> Result<bool> {
     let unanswered = res
         .samples
         .iter()
-        .filter(|s| matches!(s.result, Err(PlaceError::NoMode(_))))
+        .filter(|s| matches!(s.result, Err(PlaceError::NoMode(_) | PlaceError::Stalled)))
         .count();
     if unanswered > 0 {
         eprintln!(
-            "warning: {unanswered} of {} points have no answer from the statics core (an equilibrium without a tipping mode of some class; seen with rigid contacts on uneven ground: give the tyres a stiffness, tyre_stiffness_n_m)",
+            "warning: {unanswered} of {} points have no answer from the statics core (they count as danger): its search stalled near the start, or it found an equilibrium without a tipping mode of some class (seen with rigid contacts on uneven ground: give the tyres a stiffness, tyre_stiffness_n_m)",
             res.samples.len()
         );
     }

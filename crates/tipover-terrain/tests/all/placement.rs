@@ -467,3 +467,60 @@ fn mirrored_terrain_mirrors_a_symmetric_tractor() {
     let (la, lb) = (a.loads.unwrap(), b.loads.unwrap());
     assert!((la.ltr + lb.ltr).abs() < LOAD_TOL, "{} {}", la.ltr, lb.ltr);
 }
+
+/// On the sample hillside (`docs/sample-dem/`) the sprung tractor stands at
+/// these poses, and its margins there lie among those of the eight
+/// neighbouring cells at the same heading: the terrain is smooth, so the
+/// margins are continuous across cells, and a pose whose search went
+/// wrong would stand out. Before the set-down was started again where its
+/// search stalls (`placement::settle`) the core stalled at each of these
+/// (Newton rocking a tyre on and off the edge of its segment): they were
+/// dots of "cannot stand" scattered over a map that stands.
+#[test]
+fn where_the_search_stalled_the_pose_stands_among_its_neighbours() {
+    let root = format!("{}/../../docs/sample-dem", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(format!("{root}/tractor-on-tyres.toml")).unwrap();
+    let f = tipover::file::parse_vehicle(&text).unwrap();
+    let tv = TerrainVehicle::new(&f.vehicle, &f.contacts).unwrap();
+    let dem = tipover_terrain::read_dem(
+        std::path::Path::new(&format!("{root}/hillside.tif")),
+        tipover_terrain::geotiff::ReadOptions::DEFAULT,
+    )
+    .unwrap();
+    // (column, row, heading in 24ths of a turn)
+    for (c, r, k) in [(52, 61, 15), (52, 75, 15), (129, 160, 16), (130, 160, 20)] {
+        let yaw_rad = std::f64::consts::TAU * k as f64 / 24.0;
+        let at = |dc: i32, dr: i32| {
+            let p = Placement {
+                col: (c + dc) as f64,
+                row: (r + dr) as f64,
+                yaw_rad,
+                accel_m_s2: DVec3::ZERO,
+            };
+            place(&dem, &tv, &p, false)
+                .unwrap_or_else(|e| panic!("cell ({}, {}) heading {k}: {e}", c + dc, r + dr))
+        };
+        let centre = at(0, 0);
+        let around: Vec<_> = (-1..=1)
+            .flat_map(|dr| (-1..=1).map(move |dc| (dc, dr)))
+            .filter(|&d| d != (0, 0))
+            .map(|(dc, dr)| at(dc, dr))
+            .collect();
+        type Margin = fn(&tipover_terrain::placement::Standing) -> f64;
+        let roll: Margin = |s| s.roll_margin_rad;
+        let pitch: Margin = |s| s.pitch_margin_rad;
+        for (what, m) in [("roll", roll), ("pitch", pitch)] {
+            let n: Vec<f64> = around.iter().map(m).collect();
+            let (lo, hi) = n
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+                    (a.min(x), b.max(x))
+                });
+            assert!(
+                (lo..=hi).contains(&m(&centre)),
+                "cell ({c}, {r}) heading {k}: {what} margin {} outside its neighbours' {lo} to {hi}",
+                m(&centre)
+            );
+        }
+    }
+}
