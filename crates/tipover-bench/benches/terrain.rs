@@ -1,7 +1,9 @@
 //! Terrain: one pose (equilibrium on the DEM and measures) of the shipped
 //! conventional tractor with its pivoting axle on a wavy slope and on a
 //! plane, on the statics core; one risk-map cell (24 headings) of a rigid
-//! tractor where the closed forms apply (a plane DEM).
+//! tractor where the closed forms apply (a plane DEM); and a block of the
+//! risk map asked for (the pivoting-axle tractor, 24 headings) on both
+//! cores, from which the 1000 x 1000 map's time follows.
 //! Run: `cargo bench -p tipover-bench --bench terrain`.
 
 use divan::black_box;
@@ -144,4 +146,45 @@ fn cell_24_headings_rigid_on_a_plane(bencher: divan::Bencher) {
         let (c, r) = it.next().unwrap();
         black_box(evaluate_cell(&dem, &tv, c, r, black_box(&OPTIONS)))
     });
+}
+
+/// Cells of the risk-map block: 8 x 8 on the wavy slope, where the
+/// vehicle's footprint is on the raster at every heading.
+const BLOCK: usize = 8;
+
+/// A block of the risk map the issue asks for: `BLOCK` x `BLOCK` cells of
+/// the wavy slope, 24 headings each, of the shipped pivoting-axle tractor
+/// on tyre springs of 200 kN/m, the cells in parallel on every core as
+/// `tipover riskmap` computes them. Every cell stands at every heading
+/// (checked), so all 24 poses of each are solved: a 1000 x 1000 map
+/// takes 1e6 / 64 times one iteration. (With the file's rigid contacts
+/// most cells have no answer at some heading and stop there, which would
+/// flatter the figure.)
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn riskmap_block_8x8_pivot_24_headings_all_cores(bencher: divan::Bencher) {
+    use rayon::prelude::*;
+    let v = tipover_bench::conventional_pivot();
+    let c = ContactSpec {
+        stiffness_n_m: [Some(2e5); 4],
+        ..ContactSpec::defaults(&v)
+    };
+    let tv = TerrainVehicle::new(&v, &c).unwrap();
+    let dem = hills(WAVE_M);
+    let block: Vec<(usize, usize)> = (0..BLOCK * BLOCK)
+        .map(|k| (16 + k % BLOCK, 16 + k / BLOCK))
+        .collect();
+    let map = |block: &[(usize, usize)]| {
+        block
+            .par_iter()
+            .map(|&(c, r)| evaluate_cell(&dem, &tv, c, r, black_box(&OPTIONS)))
+            .collect::<Vec<_>>()
+    };
+    for (cell, got) in block.iter().zip(map(&block)) {
+        assert_eq!(
+            got.status,
+            tipover_terrain::riskmap::CellStatus::Stands,
+            "cell {cell:?}: {got:?}"
+        );
+    }
+    bencher.bench_local(|| black_box(map(&block)));
 }
