@@ -241,6 +241,23 @@ fn metres_per_unit(crs: &Crs, lat_deg: f64) -> (f64, f64) {
     }
 }
 
+/// Offsets from a site, in cells, beyond which a lookup is off any raster
+/// (the largest is [`MAX_CELLS`] cells).
+const MAX_OFFSET_CELLS: f64 = 1e12;
+
+/// `x.floor()` for |x| < 2^52, by a cast: the core looks the terrain up
+/// some hundreds of thousands of times a second, and without SSE4.1 the
+/// library's floor is a call of some twenty instructions.
+#[inline]
+fn floor_small(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
 impl Dem {
     /// A model from heights in metres (row-major, row 0 first; NaN nodata).
     pub fn from_heights(
@@ -298,10 +315,15 @@ impl Dem {
     /// raster gives the same numbers as the whole, bit for bit).
     #[inline]
     pub fn bilinear_near(&self, col0: i64, row0: i64, dc: f64, dr: f64) -> Option<(f64, f64, f64)> {
-        if !(dc.is_finite() && dr.is_finite()) || self.cols < 2 || self.rows < 2 {
+        // Offsets beyond any raster's size are off it (and keep the cast
+        // to whole cells below exact).
+        if !(dc.abs() < MAX_OFFSET_CELLS && dr.abs() < MAX_OFFSET_CELLS)
+            || self.cols < 2
+            || self.rows < 2
+        {
             return None;
         }
-        let (fc, fr) = (dc.floor(), dr.floor());
+        let (fc, fr) = (floor_small(dc), floor_small(dr));
         let (mut i, mut j) = (col0 + fc as i64, row0 + fr as i64);
         let (mut fx, mut fy) = (dc - fc, dr - fr);
         let (last_c, last_r) = (self.cols as i64 - 1, self.rows as i64 - 1);
@@ -417,6 +439,35 @@ fn shown(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    // Exactly floor (its value: -0.0 gives 0.0), so compared exactly.
+    #[allow(clippy::float_cmp)]
+    #[test]
+    fn floor_small_is_floor_within_the_offsets_looked_up() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.5,
+            -0.5,
+            1e-300,
+            -1e-300,
+            f64::EPSILON,
+            -f64::EPSILON,
+            1.0 - f64::EPSILON / 2.0,
+            -(1.0 - f64::EPSILON / 2.0),
+            MAX_OFFSET_CELLS - 0.5,
+            -(MAX_OFFSET_CELLS - 0.5),
+        ];
+        for k in -2000..2000 {
+            let x = k as f64 * 0.37;
+            xs.extend([x, x.next_up(), x.next_down()]);
+        }
+        for x in xs {
+            assert_eq!(floor_small(x), x.floor(), "{x:e}");
+        }
+    }
 
     fn georef(crs: Crs) -> Georef {
         Georef {

@@ -36,6 +36,10 @@ pub struct Site {
     pub m_per_col: f64,
     /// Metres north per row.
     pub m_per_row: f64,
+    /// The site's cell (`col`, `row` rounded down) and the fraction within
+    /// it, kept: every lookup of the terrain around the site starts there.
+    cell: (i64, i64),
+    frac: (f64, f64),
 }
 
 impl Site {
@@ -45,11 +49,14 @@ impl Site {
     /// part in a million and is left out).
     pub fn new(dem: &Dem, col: f64, row: f64) -> Self {
         let (m_per_col, m_per_row) = dem.metres_per_cell(row);
+        let (c0, r0) = (col.floor(), row.floor());
         Self {
             col,
             row,
             m_per_col,
             m_per_row,
+            cell: (c0 as i64, r0 as i64),
+            frac: (col - c0, row - r0),
         }
     }
 
@@ -58,12 +65,11 @@ impl Site {
     pub fn height_and_gradient(&self, dem: &Dem, xy: DVec2) -> Option<(f64, DVec2)> {
         // Offsets from the site's cell, so that the numbers do not depend on
         // where the raster begins.
-        let (c0, r0) = (self.col.floor(), self.row.floor());
         let (h, dc, dr) = dem.bilinear_near(
-            c0 as i64,
-            r0 as i64,
-            (self.col - c0) + xy.x / self.m_per_col,
-            (self.row - r0) + xy.y / self.m_per_row,
+            self.cell.0,
+            self.cell.1,
+            self.frac.0 + xy.x / self.m_per_col,
+            self.frac.1 + xy.y / self.m_per_row,
         )?;
         Some((h, DVec2::new(dc / self.m_per_col, dr / self.m_per_row)))
     }
