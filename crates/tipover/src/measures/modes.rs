@@ -410,6 +410,9 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
     out
 }
 
+/// Indices this close (relative) are equal: rounding apart.
+const SI_TIE: f64 = 1e-9;
+
 /// Keep `mode` if it is the weakest of its class so far.
 fn record(out: &mut ModeMeasures, mode: Mode, lateral: bool) {
     let (slot, m_slot, e_slot) = if lateral {
@@ -425,7 +428,17 @@ fn record(out: &mut ModeMeasures, mode: Mode, lateral: bool) {
             &mut out.pitch_energy_m,
         )
     };
-    if slot.is_none_or(|s| mode.si < s.si) {
+    // Equal indices (on a support whose normal is gravity's every mode's
+    // is 100) leave the choice to the margin, so that the mode given is
+    // the one of the class's smallest margin rather than rounding's pick.
+    let weaker = |s: &Mode| {
+        if (mode.si - s.si).abs() <= SI_TIE * s.si.abs().max(1.0) {
+            mode.margin_rad < s.margin_rad
+        } else {
+            mode.si < s.si
+        }
+    };
+    if slot.as_ref().is_none_or(weaker) {
         *slot = Some(mode);
     }
     *m_slot = m_slot.min(mode.margin_rad);
