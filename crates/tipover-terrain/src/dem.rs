@@ -241,6 +241,20 @@ fn metres_per_unit(crs: &Crs, lat_deg: f64) -> (f64, f64) {
     }
 }
 
+/// One cell of the bilinear surface (`Dem::cell_near`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BilinearCell {
+    /// Heights of the corners (col, row), (col + 1, row), (col, row + 1),
+    /// (col + 1, row + 1) relative to `base_m`, m.
+    pub rel_m: [f64; 4],
+    /// The raster's base height, m.
+    pub base_m: f64,
+    /// The point's fractions within the cell along columns and rows, 0 to 1.
+    pub fx: f64,
+    /// See `fx`.
+    pub fy: f64,
+}
+
 /// Offsets from a site, in cells, beyond which a lookup is off any raster
 /// (the largest is [`MAX_CELLS`] cells).
 const MAX_OFFSET_CELLS: f64 = 1e12;
@@ -315,6 +329,23 @@ impl Dem {
     /// raster gives the same numbers as the whole, bit for bit).
     #[inline]
     pub fn bilinear_near(&self, col0: i64, row0: i64, dc: f64, dr: f64) -> Option<(f64, f64, f64)> {
+        let c = self.cell_near(col0, row0, dc, dr)?;
+        let [h00, h10, h01, h11] = c.rel_m;
+        let (fx, fy) = (c.fx, c.fy);
+        let h = h00 * (1.0 - fx) * (1.0 - fy)
+            + h10 * fx * (1.0 - fy)
+            + h01 * (1.0 - fx) * fy
+            + h11 * fx * fy;
+        let dc = (h10 - h00) * (1.0 - fy) + (h11 - h01) * fy;
+        let dr = (h01 - h00) * (1.0 - fx) + (h11 - h10) * fx;
+        Some((self.base_m + h, dc, dr))
+    }
+
+    /// The cell of the bilinear surface under (`col0` + `dc`, `row0` +
+    /// `dr`) ([`Dem::bilinear_near`]): its corners' heights and the point's
+    /// fractions within it; `None` off the raster or where a corner is nodata.
+    #[inline]
+    pub fn cell_near(&self, col0: i64, row0: i64, dc: f64, dr: f64) -> Option<BilinearCell> {
         // Offsets beyond any raster's size are off it (and keep the cast
         // to whole cells below exact).
         if !(dc.abs() < MAX_OFFSET_CELLS && dr.abs() < MAX_OFFSET_CELLS)
@@ -341,17 +372,16 @@ impl Dem {
         }
         let (i, j) = (i as usize, j as usize);
         let at = |i: usize, j: usize| self.rel_m[j * self.cols + i] as f64;
-        let (h00, h10, h01, h11) = (at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
-        if !(h00.is_finite() && h10.is_finite() && h01.is_finite() && h11.is_finite()) {
+        let rel_m = [at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)];
+        if !rel_m.iter().all(|h| h.is_finite()) {
             return None;
         }
-        let h = h00 * (1.0 - fx) * (1.0 - fy)
-            + h10 * fx * (1.0 - fy)
-            + h01 * (1.0 - fx) * fy
-            + h11 * fx * fy;
-        let dc = (h10 - h00) * (1.0 - fy) + (h11 - h01) * fy;
-        let dr = (h01 - h00) * (1.0 - fx) + (h11 - h10) * fx;
-        Some((self.base_m + h, dc, dr))
+        Some(BilinearCell {
+            rel_m,
+            base_m: self.base_m,
+            fx,
+            fy,
+        })
     }
 
     /// CRS coordinates of fractional cell (col, row) (cell centres at whole numbers).

@@ -9,8 +9,9 @@
 //! (where the core's contacts are), its normal is the frame's z, the
 //! heading projected onto it is x, and the origin is the plane's point
 //! under the site. The terrain's height in that frame at (u, v) is where the
-//! line through (u, v) along z meets the bilinear surface (Newton's method
-//! on that line; exact in a few steps for the piecewise-bilinear surface);
+//! line through (u, v) along z meets the bilinear surface (within a cell
+//! a quadratic along the line, solved exactly; across cells Newton's
+//! method on that line);
 //! the normal is the surface's, turned into the frame. Gravity is turned
 //! into the frame the same way, so on a plane DEM this is exactly the
 //! tilted plane of `tilt`.
@@ -183,6 +184,10 @@ pub struct LocalGround<'a> {
 const MAX_NEWTON: usize = 32;
 /// Converged when the point is this close to the surface, m.
 const HEIGHT_TOL_M: f64 = 1e-10;
+/// Below this rise of the surface's gap along the frame's z per metre the
+/// line runs nearly along the surface (over 87 degrees from its normal):
+/// no height.
+const MIN_SLOPE: f64 = 0.05;
 
 impl<'a> LocalGround<'a> {
     /// The DEM around `site` in `frame`.
@@ -196,13 +201,20 @@ impl<'a> LocalGround<'a> {
         let ax = &self.frame.axes;
         let base = self.frame.origin_m + ax.x_axis * xy.x + ax.y_axis * xy.y;
         let z = ax.z_axis;
+        self.hit_in_cell(base, z)
+            .or_else(|| self.hit_by_newton(base, z))
+    }
+
+    /// [`LocalGround::hit`] by Newton's method along the line from `base`
+    /// along `z`, across cells.
+    fn hit_by_newton(&self, base: DVec3, z: DVec3) -> Option<(f64, DVec2)> {
         let mut t = 0.0;
         for _ in 0..MAX_NEWTON {
             let p = base + z * t;
             let (h, g) = self.site.height_and_gradient(self.dem, p.truncate())?;
             let f = p.z - h;
             let slope = z.z - g.dot(z.truncate());
-            if !(slope > 0.05) {
+            if !(slope > MIN_SLOPE) {
                 // The line runs nearly along the surface (over 87 degrees
                 // from the frame's normal): no height.
                 return None;
@@ -214,6 +226,44 @@ impl<'a> LocalGround<'a> {
             }
         }
         None
+    }
+}
+
+impl LocalGround<'_> {
+    /// [`LocalGround::hit`] where the line meets the surface within the
+    /// cell under `base`: along the line the bilinear surface is a
+    /// quadratic in t, solved exactly. `None` where the meeting point is in
+    /// another cell, or the line runs nearly along the surface (then
+    /// Newton's method across cells decides).
+    #[inline]
+    fn hit_in_cell(&self, base: DVec3, z: DVec3) -> Option<(f64, DVec2)> {
+        let site = &self.site;
+        let u0 = site.frac.0 + base.x / site.m_per_col;
+        let v0 = site.frac.1 + base.y / site.m_per_row;
+        let cell = self.dem.cell_near(site.cell.0, site.cell.1, u0, v0)?;
+        let [h00, h10, h01, h11] = cell.rel_m;
+        // h = base + h00 + a fx + b fy + c fx fy, with fx and fy linear in t.
+        let (a, b, c) = (h10 - h00, h01 - h00, h00 - h10 - h01 + h11);
+        let (du, dv) = (z.x / site.m_per_col, z.y / site.m_per_row);
+        let (fx0, fy0) = (cell.fx, cell.fy);
+        let h0 = cell.base_m + (h00 + a * fx0 + b * fy0 + c * fx0 * fy0);
+        // f(t) = line's z - surface's = q0 + q1 t + q2 t^2, rising (q1 is
+        // the slope Newton's method asks for).
+        let q0 = base.z - h0;
+        let q1 = z.z - (a + c * fy0) * du - (b + c * fx0) * dv;
+        let q2 = -c * du * dv;
+        let disc = q1 * q1 - 4.0 * q2 * q0;
+        if !(q1 > MIN_SLOPE && disc >= 0.0) {
+            return None;
+        }
+        // The root nearer the start, without cancellation.
+        let t = -2.0 * q0 / (q1 + disc.sqrt());
+        let (fx, fy) = (fx0 + du * t, fy0 + dv * t);
+        if !((0.0..=1.0).contains(&fx) && (0.0..=1.0).contains(&fy)) {
+            return None;
+        }
+        let g = DVec2::new((a + c * fy) / site.m_per_col, (b + c * fx) / site.m_per_row);
+        (z.z - g.dot(z.truncate()) > MIN_SLOPE).then_some((t, g))
     }
 }
 
@@ -278,5 +328,67 @@ mod tests {
         // The heading is the frame's x, seen from above.
         let x = frame.axes.x_axis.truncate().normalize();
         assert!((x - DVec2::new(0.7f64.cos(), 0.7f64.sin())).length() < 1e-12);
+    }
+
+    /// Within a cell the line meets the bilinear surface where Newton's
+    /// method (an independent route: the surface's height and gradient
+    /// looked up point by point) finds it, and the gradient there is the
+    /// surface's. A rough surface (cells of 0.5 m with 10 cm bumps) under
+    /// a frame tilted 0.3 rad, at a grid of points, most of them within a
+    /// cell and some across cell borders.
+    #[test]
+    fn the_line_meets_a_cell_where_newton_finds_it() {
+        let (cols, rows) = (21, 21);
+        let h: Vec<f64> = (0..cols * rows)
+            .map(|k| {
+                let (c, r) = ((k % cols) as f64, (k / cols) as f64);
+                0.2 * c + 0.1 * ((1.7 * c).sin() * (2.3 * r).cos())
+            })
+            .collect();
+        let g = Georef {
+            x0: 0.0,
+            y0: 0.0,
+            dx: 0.5,
+            dy: -0.5,
+            crs: Crs::UnknownMetres,
+            geokeys: None,
+        };
+        let dem = Dem::from_heights("bumps", cols, rows, &h, g).unwrap();
+        let site = Site::new(&dem, 10.3, 9.6);
+        let plane = FittedPlane {
+            height_m: dem.bilinear(10.3, 9.6).unwrap().0,
+            gradient: DVec2::new(0.3, 0.1),
+            residual_m: 0.0,
+        };
+        let ground = LocalGround::new(&dem, site, LocalFrame::new(&plane, 0.4));
+        let (mut in_cell, mut across) = (0, 0);
+        for i in -8..=8 {
+            for j in -8..=8 {
+                let xy = DVec2::new(0.37 * i as f64, 0.29 * j as f64);
+                let ax = &ground.frame.axes;
+                let base = ground.frame.origin_m + ax.x_axis * xy.x + ax.y_axis * xy.y;
+                let newton = ground.hit_by_newton(base, ax.z_axis).unwrap();
+                match ground.hit_in_cell(base, ax.z_axis) {
+                    Some((t, grad)) => {
+                        in_cell += 1;
+                        // Newton stops within 1e-10 m; its gradient is the
+                        // one before its last step (of 1e-10 m or less).
+                        assert!((t - newton.0).abs() < 1e-9, "{xy}: {t} {}", newton.0);
+                        assert!((grad - newton.1).length() < 1e-8, "{xy}");
+                        // On the surface, with its gradient there.
+                        let p = base + ax.z_axis * t;
+                        let (hh, gg) = site.height_and_gradient(&dem, p.truncate()).unwrap();
+                        assert!((p.z - hh).abs() < 1e-12, "{xy}");
+                        assert!((grad - gg).length() < 1e-12, "{xy}");
+                    }
+                    None => across += 1,
+                }
+                assert_eq!(
+                    ground.hit(xy),
+                    ground.hit_in_cell(base, ax.z_axis).or(Some(newton))
+                );
+            }
+        }
+        assert!(in_cell > 200 && across > 10, "{in_cell} {across}");
     }
 }

@@ -469,13 +469,19 @@ fn mirrored_terrain_mirrors_a_symmetric_tractor() {
 }
 
 /// On the sample hillside (`docs/sample-dem/`) the sprung tractor stands at
-/// these poses, and its margins there lie among those of the eight
-/// neighbouring cells at the same heading: the terrain is smooth, so the
-/// margins are continuous across cells, and a pose whose search went
-/// wrong would stand out. Before the set-down was started again where its
-/// search stalls (`placement::settle`) the core stalled at each of these
-/// (Newton rocking a tyre on and off the edge of its segment): they were
-/// dots of "cannot stand" scattered over a map that stands.
+/// these poses, with margins close to the mean of the eight neighbouring
+/// cells' at the same heading. Before the set-down was started again where
+/// its search stalls (`placement::settle`) the core stalled at each of
+/// these (Newton rocking a tyre on and off the edge of its segment): they
+/// were dots of "cannot stand" on a map that stands.
+///
+/// Close is within 1 degree. The terrain is smooth, but the margins jitter
+/// from cell to cell by up to 0.3 degree here (a tyre bearing on its edge
+/// or lying flat moves its load by up to half its width: ARCHITECTURE.md,
+/// known problems of the core on uneven ground); a pose that settled
+/// elsewhere (another stance, a tyre lifted) is degrees off.
+const NEIGHBOURS_TOL_RAD: f64 = 1.0 * std::f64::consts::PI / 180.0;
+
 #[test]
 fn where_the_search_stalled_the_pose_stands_among_its_neighbours() {
     let root = format!("{}/../../docs/sample-dem", env!("CARGO_MANIFEST_DIR"));
@@ -510,15 +516,10 @@ fn where_the_search_stalled_the_pose_stands_among_its_neighbours() {
         let roll: Margin = |s| s.roll_margin_rad;
         let pitch: Margin = |s| s.pitch_margin_rad;
         for (what, m) in [("roll", roll), ("pitch", pitch)] {
-            let n: Vec<f64> = around.iter().map(m).collect();
-            let (lo, hi) = n
-                .iter()
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-                    (a.min(x), b.max(x))
-                });
+            let mean = around.iter().map(m).sum::<f64>() / around.len() as f64;
             assert!(
-                (lo..=hi).contains(&m(&centre)),
-                "cell ({c}, {r}) heading {k}: {what} margin {} outside its neighbours' {lo} to {hi}",
+                (m(&centre) - mean).abs() < NEIGHBOURS_TOL_RAD,
+                "cell ({c}, {r}) heading {k}: {what} margin {} against its neighbours' mean {mean}",
                 m(&centre)
             );
         }
