@@ -203,7 +203,7 @@ pub fn load_vehicle(path: &Path) -> Result<(tipover::file::VehicleFile, TerrainV
     })?;
     if tv.evaluator().model().tyres().iter().any(|t| t.rigid) {
         eprintln!(
-            "warning: {}: rigid tyre contacts (no tyre_stiffness_n_m): where the ground under the tyres is not a plane the statics core's results with rigid contacts are noisy, and may have no tipping mode (always so with a pivoting axle); a tyre stiffness gives smooth results (ARCHITECTURE.md, known problems of the core on uneven ground)",
+            "warning: {}: rigid tyre contacts (no tyre_stiffness_n_m): where the ground under the tyres is not a plane the statics core's results with rigid contacts are noisy, and with a pivoting axle wrong: the contact segments' ends and the tyres' grips hold the axle off its free position (margins several times smaller than on tyre springs, or no tipping mode); a tyre stiffness gives smooth results (ARCHITECTURE.md, known problems of the core on uneven ground)",
             path.display()
         );
     }
