@@ -469,3 +469,37 @@ fn the_sample_paths_geojson_opens_in_gdals_vector_reader() {
     assert!(s.contains("UTM zone 32N"), "{s}");
     assert!(s.contains("si_roll: Real"), "{s}");
 }
+
+/// Rigid contacts, and tyres so stiff that they deflect less than half a
+/// millimetre, are warned of on terrain (their results on uneven ground
+/// are unreliable); a tyre like a real one is not.
+#[test]
+fn terrain_commands_warn_of_rigid_and_very_stiff_tyres() {
+    let d = tmp("stiff");
+    let dem = plane_asc(&d, "s.asc", 5.0);
+    let sprung =
+        std::fs::read_to_string(root().join("docs/sample-dem/tractor-on-tyres.toml")).unwrap();
+    assert!(sprung.contains("tyre_stiffness_n_m = 200000"));
+    // 950 kg: a quarter of the weight deflects 200 kN/m by 12 mm, 20 MN/m by 0.12 mm.
+    let stiff = d.join("stiff.toml");
+    std::fs::write(&stiff, sprung.replace("200000", "20000000")).unwrap();
+    let warned = |vehicle: &str| {
+        let out = d.join("w.tif");
+        let o = tipover(&[
+            "riskmap",
+            "--vehicle",
+            vehicle,
+            "--dem",
+            dem.to_str().unwrap(),
+            "--output",
+            out.to_str().unwrap(),
+            "--headings",
+            "2",
+        ]);
+        assert!(o.status.success(), "{vehicle}: {}", text(&o.stderr));
+        text(&o.stderr).contains("deflecting less than 0.5 mm")
+    };
+    assert!(!warned("docs/sample-dem/tractor-on-tyres.toml"));
+    assert!(warned(stiff.to_str().unwrap()));
+    assert!(warned("vehicles/mazzetto2013-conventional.toml"));
+}

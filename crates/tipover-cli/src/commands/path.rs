@@ -192,6 +192,14 @@ pub fn load_dem(path: &Path) -> Result<Dem> {
     )?)
 }
 
+/// Tyres deflecting less than this under a quarter of the vehicle's weight
+/// are warned of on terrain, m: their deflection is then of the size of
+/// the ground's rise across a tyre's width, and where a contact segment
+/// bears decides the loads (ARCHITECTURE.md, known problems of the core
+/// on uneven ground; the publication's tractor on 2e6 N/m, 1.2 mm, agrees
+/// with 2e5 N/m, and on 2e7 N/m, 0.1 mm, does not).
+const MIN_TYRE_DEFLECTION_M: f64 = 5e-4;
+
 /// The vehicle ready for terrain, with the file named in errors.
 pub fn load_vehicle(path: &Path) -> Result<(tipover::file::VehicleFile, TerrainVehicle)> {
     let file = vehicle_io::load(path)?;
@@ -201,10 +209,17 @@ pub fn load_vehicle(path: &Path) -> Result<(tipover::file::VehicleFile, TerrainV
             path.display()
         )
     })?;
-    if tv.evaluator().model().tyres().iter().any(|t| t.rigid) {
+    let model = tv.evaluator().model();
+    let quarter_weight_n = model.mass_kg() * tipover::STANDARD_GRAVITY_M_S2 / 4.0;
+    if model
+        .tyres()
+        .iter()
+        .any(|t| t.rigid || quarter_weight_n / t.stiffness_n_m < MIN_TYRE_DEFLECTION_M)
+    {
         eprintln!(
-            "warning: {}: rigid tyre contacts (no tyre_stiffness_n_m): where the ground under the tyres is not a plane the statics core's results with rigid contacts are noisy, and with a pivoting axle wrong: the contact segments' ends and the tyres' grips hold the axle off its free position (margins several times smaller than on tyre springs, or no tipping mode); a tyre stiffness gives smooth results (ARCHITECTURE.md, known problems of the core on uneven ground)",
-            path.display()
+            "warning: {}: rigid tyre contacts, or tyres deflecting less than {} mm under a quarter of the weight: where the ground under the tyres is not a plane the statics core's results with such tyres are noisy, and with a pivoting axle unreliable (at some poses margins several times smaller than on softer tyres, or no tipping mode); a tyre stiffness like a real tyre's (tyre_stiffness_n_m) gives smooth results (ARCHITECTURE.md, known problems of the core on uneven ground)",
+            path.display(),
+            MIN_TYRE_DEFLECTION_M * 1e3
         );
     }
     Ok((file, tv))
