@@ -39,6 +39,17 @@ fn hills(wave_m: f64) -> Dem {
     Dem::from_heights("bench", n, n, &h, g).unwrap()
 }
 
+/// The benchmark's vehicle, `vehicles/examples/conventional-pivot.toml`,
+/// on tyre springs of 200 kN/m.
+fn sprung_pivot() -> TerrainVehicle {
+    let v = tipover_bench::conventional_pivot();
+    let c = ContactSpec {
+        stiffness_n_m: [Some(2e5); 4],
+        ..ContactSpec::defaults(&v)
+    };
+    TerrainVehicle::new(&v, &c).unwrap()
+}
+
 /// Amplitude of the wave on the slope, m: gentle field undulation.
 const WAVE_M: f64 = 0.05;
 
@@ -114,12 +125,7 @@ fn pose_pivot_rigid_contacts_on_a_plane(bencher: divan::Bencher) {
 /// core answers: an equilibrium with its modes, or none).
 #[divan::bench(sample_count = 50, sample_size = 1)]
 fn pose_pivot_tyre_springs_on_waves(bencher: divan::Bencher) {
-    let v = tipover_bench::conventional_pivot();
-    let c = ContactSpec {
-        stiffness_n_m: [Some(2e5); 4],
-        ..ContactSpec::defaults(&v)
-    };
-    let tv = TerrainVehicle::new(&v, &c).unwrap();
+    let tv = sprung_pivot();
     let dem = hills(WAVE_M);
     let mut k = 0usize;
     bencher.bench_local(|| {
@@ -163,12 +169,7 @@ const BLOCK: usize = 8;
 #[divan::bench(sample_count = 5, sample_size = 1)]
 fn riskmap_block_8x8_pivot_24_headings_all_cores(bencher: divan::Bencher) {
     use rayon::prelude::*;
-    let v = tipover_bench::conventional_pivot();
-    let c = ContactSpec {
-        stiffness_n_m: [Some(2e5); 4],
-        ..ContactSpec::defaults(&v)
-    };
-    let tv = TerrainVehicle::new(&v, &c).unwrap();
+    let tv = sprung_pivot();
     let dem = hills(WAVE_M);
     let block: Vec<(usize, usize)> = (0..BLOCK * BLOCK)
         .map(|k| (16 + k % BLOCK, 16 + k / BLOCK))
