@@ -525,3 +525,49 @@ fn where_the_search_stalled_the_pose_stands_among_its_neighbours() {
         }
     }
 }
+
+/// On a plane the pivoting-axle tractor tips forward or back over its
+/// axles as the same tractor with a rigid axle does: its front or rear
+/// margin from the core's modes is the closed form's (the pivot's own
+/// lines are lateral). Before the mode search held the joint of a body
+/// lifting whole, the tip over the front axle was missed: nose down on
+/// 10 degrees the margin read 63.1 degrees (over the rear axle) where the
+/// closed form gives 23.7.
+#[test]
+fn a_pivoting_axle_tractor_tips_over_its_axles_as_the_rigid_one_on_a_plane() {
+    let (rigid, rc) = vehicle("mazzetto2013-conventional.toml");
+    let (pivot, pc) = vehicle("examples/conventional-pivot.toml");
+    let (rigid, pivot) = (
+        TerrainVehicle::new(&rigid, &rc).unwrap(),
+        TerrainVehicle::new(&pivot, &pc).unwrap(),
+    );
+    let slope = 10f64.to_radians();
+    let dem = plane(slope, 0.4);
+    for k in 0..12 {
+        let p = at_centre(yaw_of(TAU_12 * k as f64, slope, 0.4));
+        let closed = place(&dem, &rigid, &p, false).unwrap();
+        assert_eq!(closed.method, Method::ClosedForm);
+        let core = place(&dem, &pivot, &p, false).unwrap();
+        assert_eq!(core.method, Method::Core);
+        assert!(
+            (core.pitch_margin_rad - closed.pitch_margin_rad).abs() < RIGID_CONTACT_TOL_RAD,
+            "heading {k}: pivot {} against the closed form {}",
+            core.pitch_margin_rad.to_degrees(),
+            closed.pitch_margin_rad.to_degrees()
+        );
+        // Across the slope (headings 3 and 9) front and rear have the same
+        // index, 100 (within the f32 heights' tilt of the plane, about 1e-8
+        // rad along it): either is the weakest.
+        if k % 6 != 3 {
+            assert_eq!(core.pitch_side, closed.pitch_side, "heading {k}");
+        } else {
+            assert!(
+                (closed.si_pitch - 100.0).abs() < 1e-5,
+                "heading {k}: {closed:?}"
+            );
+        }
+    }
+}
+
+/// A twelfth of a turn.
+const TAU_12: f64 = std::f64::consts::TAU / 12.0;

@@ -81,9 +81,12 @@ const STILL: f64 = 1e-9;
 ///   they change no measure, and are taken in as far as needed (the least)
 ///   for every released end to lift;
 /// - the rest. One such motion, with the released ends lifting, is a
-///   tipping mode. Where two or more remain, the index over them is least
-///   where a released end stays in touch, which is the mode of a larger
-///   kept set, and the set is passed over.
+///   tipping mode. Where two remain because a body has no kept end (it
+///   lifts whole), its joint is held: it turns with the rest about the
+///   kept ends' line rather than swinging on its joint as well. Where two
+///   or more remain otherwise, the index over them is least where a
+///   released end stays in touch, which is the mode of a larger kept set,
+///   and the set is passed over.
 ///
 /// A kept set that allows no motion beyond the free ones holds the vehicle
 /// fast, and so does every set that keeps it and ends of further tyres:
@@ -287,35 +290,30 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
             lateral,
         ))
     };
-    let mut locked = [false; 1 << ENDS];
-    for keep in 1..all {
-        if keep.count_ones() < 2 {
-            continue;
-        }
-        // Held fast if a set it extends by an end of a further tyre is.
-        let inherits = (0..np).any(|b| {
-            let sub = keep & !(1 << b);
-            keep & (1 << b) != 0
-                && locked[sub as usize]
-                && (0..np).all(|o| sub & (1 << o) == 0 || pts[o].0 != pts[b].0)
-        });
-        if inherits {
-            locked[keep as usize] = true;
-            continue;
-        }
+    let joint_free = model.joint.is_some() && eq.at_stop == 0;
+    // The motions a kept set allows beyond the free ones (`basis`, k of
+    // them), split into those that lift no released end (`along`) and
+    // those that do (`lifting`, in the full coordinates), and of these the
+    // ones that move no mass (`massless`, in the coordinates of
+    // `lifting`); with `hold`, the joint held. `None` if the set holds the
+    // vehicle fast.
+    let split_motions = |keep: u32, hold: bool| -> Option<Split> {
         let mut rows = rows_of(keep);
         for f in &free[..nfree] {
             rows.push(*f);
         }
+        if hold {
+            let mut r = [0.0; N];
+            r[6] = 1.0;
+            rows.push(r);
+        }
         let (basis, k) = null_basis(rows.as_slice(), dof);
         if k == 0 {
-            locked[keep as usize] = true;
-            continue;
+            return None;
         }
         // In the coordinates of `basis`: the released ends' velocities.
-        let released = (0..np).filter(|&j| keep & (1 << j) == 0);
         let mut lift_rows = Rows::EMPTY;
-        for j in released.clone() {
+        for j in (0..np).filter(|&j| keep & (1 << j) == 0) {
             lift_rows.push(core::array::from_fn(|i| {
                 if i < k {
                     dot(&normal[j], &basis[i])
@@ -328,15 +326,6 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
         // moves no mass.
         let (along, na) = null_basis(lift_rows.as_slice(), k);
         let (lifting, nl) = null_basis(&along[..na], k);
-        let in_space = |coords: &Vec7, of: &[Vec7; N], m: usize| -> Vec7 {
-            let mut u = [0.0; N];
-            for (x, b) in coords[..m].iter().zip(of) {
-                for (y, z) in u.iter_mut().zip(b) {
-                    *y += x * z;
-                }
-            }
-            u
-        };
         let lifting: [Vec7; N] = core::array::from_fn(|a| {
             if a < nl {
                 in_space(&lifting[a], &basis, k)
@@ -366,9 +355,69 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
             }));
         }
         let (massless, nm) = null_basis(mass_rows.as_slice(), nl);
+        Some(Split {
+            basis,
+            k,
+            along,
+            na,
+            lifting,
+            nl,
+            massless,
+            nm,
+        })
+    };
+    let mut locked = [false; 1 << ENDS];
+    for keep in 1..all {
+        if keep.count_ones() < 2 {
+            continue;
+        }
+        // Held fast if a set it extends by an end of a further tyre is.
+        let inherits = (0..np).any(|b| {
+            let sub = keep & !(1 << b);
+            keep & (1 << b) != 0
+                && locked[sub as usize]
+                && (0..np).all(|o| sub & (1 << o) == 0 || pts[o].0 != pts[b].0)
+        });
+        if inherits {
+            locked[keep as usize] = true;
+            continue;
+        }
+        // The bodies with a kept end (bit b: body b).
+        let bodies = (0..np)
+            .filter(|&j| keep & (1 << j) != 0)
+            .fold(0u32, |m, j| m | 1 << model.tyres[pts[j].0].body);
+        let Some(split) = split_motions(keep, false) else {
+            locked[keep as usize] = true;
+            continue;
+        };
+        let Some(Split {
+            basis,
+            k,
+            along,
+            na,
+            lifting,
+            nl,
+            massless,
+            nm,
+        }) = (if split.nl - split.nm >= 2 && joint_free && bodies != 0b11 {
+            // A body with no kept end lifts whole: it turns with the rest
+            // about the tipping axis (SPEC section 10: an axis is a line
+            // through contacts and joints), its joint held. Free, it would
+            // add its own swing about the joint (a front half rolling on an
+            // oscillating joint, a chassis on its pivot), a second motion
+            // that moves mass, and the set would give no mode: the tip over
+            // an axle of such a vehicle would be missed.
+            split_motions(keep, true)
+        } else {
+            Some(split)
+        })
+        else {
+            continue;
+        };
         if nl - nm != 1 || nm > 2 {
             continue;
         }
+        let released = (0..np).filter(|&j| keep & (1 << j) == 0);
         let (tip, _) = null_basis(&massless[..nm], nl);
         let tip = in_space(&tip[0], &lifting, nl);
         let idle: [Vec7; 2] = core::array::from_fn(|a| {
@@ -408,6 +457,29 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
         }
     }
     out
+}
+
+/// The motions of a kept set ([`modes`]).
+struct Split {
+    basis: [Vec7; N],
+    k: usize,
+    along: [Vec7; N],
+    na: usize,
+    lifting: [Vec7; N],
+    nl: usize,
+    massless: [Vec7; N],
+    nm: usize,
+}
+
+/// The motion with coordinates `coords` (the first `m`) in the basis `of`.
+fn in_space(coords: &Vec7, of: &[Vec7; N], m: usize) -> Vec7 {
+    let mut u = [0.0; N];
+    for (x, b) in coords[..m].iter().zip(of) {
+        for (y, z) in u.iter_mut().zip(b) {
+            *y += x * z;
+        }
+    }
+    u
 }
 
 /// Indices this close (relative) are equal: rounding apart.

@@ -111,6 +111,37 @@ fn smallest(axes: impl Iterator<Item = (f64, bool)>) -> (f64, f64) {
     })
 }
 
+/// The force-angle margins about the lines through two loaded ends of one
+/// axle (`axle`), the axle's other ends and every end of `rest` lifting:
+/// the vehicle tipping over that axle, its joint held.
+fn over_axle(
+    axle: &[DVec3],
+    rest: &[DVec3],
+    cg: DVec3,
+    g: DVec3,
+    support: Support,
+) -> Vec<(f64, bool)> {
+    let mut out = Vec::new();
+    for i in 0..axle.len() {
+        for j in i + 1..axle.len() {
+            let mut others: Vec<DVec3> = (0..axle.len())
+                .filter(|&o| o != i && o != j)
+                .map(|o| axle[o])
+                .collect();
+            others.extend(rest);
+            out.extend(force_angle(axle[i], axle[j], &others, cg, g, support));
+        }
+    }
+    out
+}
+
+/// The loaded ends of the rear axle's tyres and of the front axle's.
+fn by_axle(ends: &[(usize, DVec3)]) -> (Vec<DVec3>, Vec<DVec3>) {
+    let rear = ends.iter().filter(|e| e.0 < 2).map(|e| e.1).collect();
+    let front = ends.iter().filter(|e| e.0 >= 2).map(|e| e.1).collect();
+    (rear, front)
+}
+
 /// A 15 % slope rising north with a wave on it, 0.25 m cells over 16 m.
 fn wavy(amplitude_m: f64) -> Vec<f64> {
     let n = 65;
@@ -200,7 +231,7 @@ fn a_free_pivoting_axle_tips_about_the_lines_from_the_rear_contacts_to_the_pivot
         assert_eq!(eq.at_stop, 0, "heading {k}: the axle is free at 8 degrees");
         let m = modes(model, &eq, g);
         let ends = loaded(model, &eq);
-        let rear: Vec<DVec3> = ends.iter().filter(|e| e.0 < 2).map(|e| e.1).collect();
+        let (rear, front) = by_axle(&ends);
         let p = eq.point_m(model, 0, pivot);
         let support = Support::of(&eq);
         let others = |skip: &[usize]| -> Vec<DVec3> {
@@ -213,16 +244,11 @@ fn a_free_pivoting_axle_tips_about_the_lines_from_the_rear_contacts_to_the_pivot
         // ends lift (the axle follows on its wheels).
         let to_pivot = (0..rear.len())
             .filter_map(|i| force_angle(rear[i], p, &others(&[i]), eq.cg_m, g, support));
-        // Over the rear axle: the front lifts.
-        let front: Vec<DVec3> = ends.iter().filter(|e| e.0 >= 2).map(|e| e.1).collect();
-        let over_rear = (0..rear.len())
-            .flat_map(|i| (i + 1..rear.len()).map(move |j| (i, j)))
-            .filter_map(|(i, j)| {
-                let mut o = others(&[i, j]);
-                o.extend(&front);
-                force_angle(rear[i], rear[j], &o, eq.cg_m, g, support)
-            });
-        let (roll, pitch) = smallest(to_pivot.chain(over_rear));
+        // Over the rear axle (the front lifts) and over the front axle (the
+        // rear lifts, the chassis turning with the axle about it).
+        let over_rear = over_axle(&rear, &front, eq.cg_m, g, support);
+        let over_front = over_axle(&front, &rear, eq.cg_m, g, support);
+        let (roll, pitch) = smallest(to_pivot.chain(over_rear).chain(over_front));
         assert!(
             (m.roll_margin_rad - roll).abs() < 1e-6,
             "heading {k}: roll {} against {roll}",
@@ -257,23 +283,20 @@ fn a_pivoting_axle_on_tyre_springs_has_its_modes_on_uneven_ground() {
             "heading {k}: {m:?}"
         );
         // The pitch: over the rear axle (the front lifts, the massless axle
-        // wobbling as it may), exactly.
+        // wobbling as it may) or over the front axle (the rear lifts),
+        // exactly.
         let ends = loaded(&model, &eq);
         let support = Support::of(&eq);
-        let rear: Vec<DVec3> = ends.iter().filter(|e| e.0 < 2).map(|e| e.1).collect();
-        let front: Vec<DVec3> = ends.iter().filter(|e| e.0 >= 2).map(|e| e.1).collect();
+        let (rear, front) = by_axle(&ends);
         let others = |skip: &[usize]| -> Vec<DVec3> {
             (0..rear.len())
                 .filter(|o| !skip.contains(o))
                 .map(|o| rear[o])
                 .collect()
         };
-        let pairs = (0..rear.len()).flat_map(|i| (i + 1..rear.len()).map(move |j| (i, j)));
-        let (_, pitch) = smallest(pairs.filter_map(|(i, j)| {
-            let mut o = others(&[i, j]);
-            o.extend(&front);
-            force_angle(rear[i], rear[j], &o, eq.cg_m, g, support)
-        }));
+        let over_rear = over_axle(&rear, &front, eq.cg_m, g, support);
+        let over_front = over_axle(&front, &rear, eq.cg_m, g, support);
+        let (_, pitch) = smallest(over_rear.into_iter().chain(over_front));
         assert!(
             (m.pitch_margin_rad - pitch).abs() < 1e-9,
             "heading {k}: pitch {} against {pitch}",
@@ -295,5 +318,57 @@ fn a_pivoting_axle_on_tyre_springs_has_its_modes_on_uneven_ground() {
             "heading {k}: roll {} against the line to the pivot {roll}",
             m.roll_margin_rad
         );
+    }
+}
+
+/// An articulated tractor on an oscillating joint tips forward or back
+/// over an axle, the other half lifting whole and turning with it, its
+/// joint held (SPEC section 10: an axis is a line through contacts). The
+/// mode search used to pass such a set over (the lifted half's own roll on
+/// the joint is a second motion that moves mass) and gave a longitudinal
+/// margin about some other line instead: 92 to 110 degrees on a 10 degree
+/// plane where the axles give 36 to 56, and none at all at 40 % of the
+/// sample path's points. On a tilted plane (the joint free) and on tyre
+/// springs on the wavy field, the front or rear margin is the smallest
+/// force-angle about the axles' lines, computed here from the loaded ends.
+#[test]
+fn an_oscillating_articulated_tractor_tips_over_its_axles() {
+    let v = shipped("examples/articulated-oscillating.toml");
+    let rigid = ContactSpec::defaults(&v);
+    let ev = Evaluator::new(&v, v.straight(), &rigid).unwrap();
+    let check = |model: &Model, eq: &Equilibrium, g: DVec3, tol: f64, what: &str| {
+        let m = modes(model, eq, g);
+        assert!(m.roll.is_some() && m.pitch.is_some(), "{what}: {m:?}");
+        assert!(m.roll_margin_rad > 0.0, "{what}: {m:?}");
+        let (rear, front) = by_axle(&loaded(model, eq));
+        let support = Support::of(eq);
+        let over_rear = over_axle(&rear, &front, eq.cg_m, g, support);
+        let over_front = over_axle(&front, &rear, eq.cg_m, g, support);
+        let (_, pitch) = smallest(over_rear.into_iter().chain(over_front));
+        assert!(
+            (m.pitch_margin_rad - pitch).abs() < tol,
+            "{what}: pitch {} against the axles' {pitch}",
+            m.pitch_margin_rad
+        );
+    };
+    for k in 0..12 {
+        let heading = TAU * (k as f64 + 0.5) / 12.0;
+        let g = tilted_gravity(ev.stance().longitudinal, heading)(8f64.to_radians());
+        let eq = ev.equilibrium(g).unwrap();
+        assert_eq!(eq.at_stop, 0, "heading {k}: the joint is free on a plane");
+        check(ev.model(), &eq, g, 1e-6, &format!("plane, heading {k}"));
+    }
+    let sprung = ContactSpec {
+        stiffness_n_m: [Some(2e5); 4],
+        ..ContactSpec::defaults(&v)
+    };
+    let model = Model::new(&v, v.straight(), &sprung).unwrap();
+    let heights = wavy(0.05);
+    let field = HeightField::new(DVec2::splat(-8.0), DVec2::splat(0.25), 65, 65, &heights).unwrap();
+    let g = DVec3::new(0.0, 0.0, -G);
+    for k in 0..24 {
+        let yaw = TAU * k as f64 / 24.0;
+        let eq = lowered(&model, &field, yaw).expect("stands on the gentle waves");
+        check(&model, &eq, g, 1e-9, &format!("waves, heading {k}"));
     }
 }
