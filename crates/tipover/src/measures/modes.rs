@@ -326,13 +326,7 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
         // moves no mass.
         let (along, na) = null_basis(lift_rows.as_slice(), k);
         let (lifting, nl) = null_basis(&along[..na], k);
-        let lifting: [Vec7; N] = core::array::from_fn(|a| {
-            if a < nl {
-                in_space(&lifting[a], &basis, k)
-            } else {
-                [0.0; N]
-            }
-        });
+        let lifting = all_in_space(&lifting, nl, &basis, k);
         let mut mass_rows = Rows::EMPTY;
         let moved: [(DVec3, DVec3); N] = core::array::from_fn(|a| {
             if a < nl {
@@ -431,13 +425,7 @@ pub fn modes(model: &Model, eq: &Equilibrium, g: DVec3) -> ModeMeasures {
         // takes of them what keeps the kept ends still, so that it turns
         // about the line through them (a tip over rolling wheels turns
         // about their contacts, not about a line at some other height).
-        let along: [Vec7; N] = core::array::from_fn(|a| {
-            if a < na {
-                in_space(&along[a], &basis, k)
-            } else {
-                [0.0; N]
-            }
-        });
+        let along = all_in_space(&along, na, &basis, k);
         let mut kept_rows = Rows::EMPTY;
         for (j, &(i, _, p)) in pts[..np].iter().enumerate() {
             if keep & (1 << j) != 0 {
@@ -480,6 +468,18 @@ fn in_space(coords: &Vec7, of: &[Vec7; N], m: usize) -> Vec7 {
         }
     }
     u
+}
+
+/// The first `count` of `coords` as motions in the basis `of` (the first
+/// `m` of it), the rest zero.
+fn all_in_space(coords: &[Vec7; N], count: usize, of: &[Vec7; N], m: usize) -> [Vec7; N] {
+    core::array::from_fn(|a| {
+        if a < count {
+            in_space(&coords[a], of, m)
+        } else {
+            [0.0; N]
+        }
+    })
 }
 
 /// Indices this close (relative) are equal: rounding apart.
