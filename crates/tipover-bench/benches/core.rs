@@ -5,7 +5,7 @@
 use divan::black_box;
 use glam::{DVec2, DVec3};
 use tipover::ground::HeightField;
-use tipover::measures::modes::modes;
+use tipover::mechanics::modes::Modes;
 use tipover::mechanics::equilibrium::State;
 use tipover::mechanics::{ContactSpec, Model, Solver};
 use tipover::scenarios::tilt::tilt;

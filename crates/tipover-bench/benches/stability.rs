@@ -48,7 +48,7 @@ fn physical_from_scratch(bencher: divan::Bencher, tractor: &str) {
     bencher.bench_local(|| {
         phi += 0.01;
         let stance = setup.stance_at(black_box(phi)).unwrap();
-        let s = tipover::measures::stability::evaluate(&stance, black_box(gravity)).unwrap();
+        let s = tipover::support::stability::evaluate(&stance, black_box(gravity)).unwrap();
         black_box((
             s.si_roll,
             s.si_pitch,
@@ -90,7 +90,7 @@ fn static_overturn(bencher: divan::Bencher) {
     let mut h = 0.0f64;
     bencher.bench_local(|| {
         h += 0.01;
-        black_box(tipover::measures::overturn::static_overturn(
+        black_box(tipover::support::overturn::static_overturn(
             &stance,
             black_box(h),
         ))

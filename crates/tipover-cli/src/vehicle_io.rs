@@ -64,7 +64,7 @@ pub fn parse(origin: &str, text: &str) -> Result<VehicleFile> {
 /// `e`, from computing `what` for the vehicle read from `path`, with the
 /// file named and, where a joint's height is the cause, the field to change.
 pub fn explain(path: &Path, file: &VehicleFile, what: &str, e: anyhow::Error) -> anyhow::Error {
-    use tipover::measures::stability::StabilityError;
+    use tipover::support::stability::StabilityError;
     use tipover::vehicle::Vehicle;
     let no_edge = e
         .chain()

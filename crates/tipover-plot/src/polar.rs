@@ -5,7 +5,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use tipover::measures::overturn::MapMinima;
+use tipover::support::overturn::MapMinima;
 
 use crate::key::{self, Symbol};
 use crate::{all_finite, bad, text, Drawn, Figure, PlotError, SERIES};

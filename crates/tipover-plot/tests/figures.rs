@@ -7,7 +7,7 @@
 
 use std::f64::consts::PI;
 
-use tipover::measures::overturn::{map_minima, static_overturn};
+use tipover::support::overturn::{map_minima, static_overturn};
 use tipover::scenarios::circle::CircleSetup;
 use tipover::vehicle::Vehicle;
 use tipover_plot::{

@@ -16,8 +16,8 @@ use pyo3::types::{PyDict, PyList, PyTuple};
 use rayon::prelude::*;
 
 use tipover_lib::file::VehicleFile;
-use tipover_lib::measures::stability::{EdgeSide, SupportPhase};
-use tipover_lib::mechanics::continuation::RollPart;
+use tipover_lib::support::stability::{EdgeSide, SupportPhase};
+use tipover_lib::support::stability::RollPart;
 use tipover_lib::mechanics::{EventKind, OverturnError};
 use tipover_lib::publication::paper_index::PaperSetup;
 use tipover_lib::scenarios::batch::{BatchError, CircleBatch, PhiAxes, SlopeGravity};

@@ -13,7 +13,7 @@ use std::string::{String, ToString};
 use serde::Deserialize;
 use toml::Spanned;
 
-use crate::mechanics::{ContactSpec, Wheels};
+use crate::mechanics::{ContactSpec, TyreContact, Wheels};
 
 use crate::vehicle::{
     AddedMass, AddedMassError, ArticulatedSpec, AxleSpec, Body, CgSpec, ConventionalSpec,
@@ -142,6 +142,10 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
                     defaults.front,
                 )?,
                 stiffness_n_m: stiffness,
+                tyre_contact: [
+                    tyre_contact(text, "rear_axle.tyre_contact", f.rear_axle.tyre_contact.as_ref())?,
+                    tyre_contact(text, "front_axle.tyre_contact", f.front_axle.tyre_contact.as_ref())?,
+                ],
             };
             finish(text, f.name, f.source, bare, &f.mass, &f.tank, contacts)
         }
@@ -172,6 +176,10 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
                     defaults.front,
                 )?,
                 stiffness_n_m: stiffness,
+                tyre_contact: [
+                    tyre_contact(text, "rear.tyre_contact", f.rear.tyre_contact.as_ref())?,
+                    tyre_contact(text, "front.tyre_contact", f.front.tyre_contact.as_ref())?,
+                ],
             };
             finish(text, f.name, f.source, bare, &f.mass, &f.tank, contacts)
         }
@@ -346,6 +354,27 @@ fn wheels(
     }
 }
 
+/// An axle's `tyre_contact` field: `"bed"` (the default) or `"ends"`.
+fn tyre_contact(
+    text: &str,
+    field: &str,
+    value: Option<&Spanned<String>>,
+) -> Result<TyreContact, FileError> {
+    let Some(v) = value else {
+        return Ok(TyreContact::Bed);
+    };
+    match v.get_ref().as_str() {
+        "bed" => Ok(TyreContact::Bed),
+        "ends" => Ok(TyreContact::Ends),
+        other => Err(located(
+            text,
+            Some(v.span()),
+            Some(field),
+            format!("`{field}` = \"{other}\": it must be \"bed\" or \"ends\""),
+        )),
+    }
+}
+
 /// Tyre radial stiffness per wheel (rear left, rear right, front left,
 /// front right), N/m, from the optional per-axle fields: an axle without one
 /// takes the other's; with neither, the contacts are rigid.
@@ -513,6 +542,7 @@ struct AxleFile {
     pivot: Option<PivotFile>,
     tyre_stiffness_n_m: Option<Num>,
     wheels: Option<Spanned<String>>,
+    tyre_contact: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -570,6 +600,7 @@ struct RearAxleFile {
     tyre_width_m: Num,
     tyre_stiffness_n_m: Option<Num>,
     wheels: Option<Spanned<String>>,
+    tyre_contact: Option<Spanned<String>>,
 }
 
 impl ConventionalFile {
@@ -623,6 +654,7 @@ struct HalfFile {
     tyre_width_m: Num,
     tyre_stiffness_n_m: Option<Num>,
     wheels: Option<Spanned<String>>,
+    tyre_contact: Option<Spanned<String>>,
     cg: CgFile,
 }
 

@@ -8,7 +8,7 @@
 //! and percent appear only at the edges (the CLI, files, plots). The model and
 //! its conventions are written down in `SPEC.md` and `ARCHITECTURE.md`.
 //!
-//! The evaluation path ([`measures::stability::evaluate`],
+//! The evaluation path ([`support::stability::evaluate`],
 //! [`scenarios::circle::CircleSetup`],
 //! [`publication::paper_index::PaperSetup`]) allocates nothing and never panics on user
 //! input. Without the default `std` feature the crate is `no_std` and takes its
@@ -16,7 +16,7 @@
 //!
 //! ```
 //! use tipover::vehicle::{AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, Vehicle};
-//! use tipover::measures::overturn::static_overturn;
+//! use tipover::support::overturn::static_overturn;
 //!
 //! // Is a 1.2 m-track tractor with its centre of gravity 0.7 m high stable on a
 //! // 20 degree cross-slope?
@@ -41,8 +41,8 @@
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
 // Layers, each using only those above it: geometry; ground; vehicle;
-// mechanics (the statics core); measures; scenarios; publication and
-// monitor; file (vehicle files).
+// support (the closed forms); mechanics (the statics core); measures;
+// scenarios; publication and monitor; file (vehicle files).
 #[cfg(feature = "file")]
 pub mod file;
 pub mod geometry;
@@ -52,6 +52,7 @@ pub mod mechanics;
 pub mod monitor;
 pub mod publication;
 pub mod scenarios;
+pub mod support;
 pub mod vehicle;
 
 pub use glam::{DVec2, DVec3};

@@ -2,7 +2,7 @@
 //! and fault injection.
 
 use tipover::file::parse_vehicle;
-use tipover::measures::overturn::static_overturn;
+use tipover::support::overturn::static_overturn;
 use tipover::monitor::synth::{
     BumpDrive, CircleDrive, Scenario, SensorModel, Side, TiltTable, Trace, TracePoint,
 };
@@ -963,7 +963,7 @@ fn a_jointed_vehicle_is_monitored_on_the_statics_core() {
     .unwrap()
     .evaluate(g)
     .unwrap();
-    let rigid = tipover::measures::stability::evaluate(&vehicle.stance_straight(), g).unwrap();
+    let rigid = tipover::support::stability::evaluate(&vehicle.stance_straight(), g).unwrap();
     assert!(
         (si - core.si_roll).abs() < 1.0,
         "monitor {si} vs core {}",

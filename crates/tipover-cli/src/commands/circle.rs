@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
 use serde::Serialize;
-use tipover::measures::stability::{EdgeSide, Stability, SupportPhase};
+use tipover::support::stability::{EdgeSide, Stability, SupportPhase};
 use tipover::publication::paper_index::PaperSetup;
 use tipover::scenarios::batch::{BatchError, CircleBatch, PhiAxes, SlopeGravity};
 use tipover::scenarios::circle::{CircleSetup, Motion};
@@ -472,7 +472,7 @@ fn sweep(
                             roll_edge: p.index.roll_edge,
                             pitch_edge: p.index.pitch_edge,
                             phase: SupportPhase::Rigid,
-                            roll_part: tipover::mechanics::continuation::RollPart::Whole.name(),
+                            roll_part: tipover::support::stability::RollPart::Whole.name(),
                             si_min: p.index.si_roll.min(p.index.si_pitch),
                         })
                     }

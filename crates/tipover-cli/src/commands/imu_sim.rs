@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
-use tipover::measures::overturn::static_overturn;
+use tipover::support::overturn::static_overturn;
 use tipover::monitor::synth::{
     BumpDrive, CircleDrive, Scenario, SensorModel, Side, TiltTable, Trace,
 };

@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use tipover::measures::overturn::MapMinima;
-use tipover::measures::stability::Stability;
+use tipover::support::overturn::MapMinima;
+use tipover::support::stability::Stability;
 use tipover::mechanics::ContactSpec;
 use tipover::publication::paper_index::PaperSetup;
 use tipover::scenarios::circle::CircleSetup;

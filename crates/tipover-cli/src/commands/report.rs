@@ -258,7 +258,7 @@ fn assess(
     let (Some(lat), Some(lon)) = (lat, lon) else {
         anyhow::bail!("it does not tip both sideways and lengthwise at every heading (it rolls away or is held by friction): no minima to report");
     };
-    let m = tipover::measures::overturn::MapMinima {
+    let m = tipover::support::overturn::MapMinima {
         lateral: lat.0,
         lateral_heading_rad: lat.1,
         longitudinal: lon.0,

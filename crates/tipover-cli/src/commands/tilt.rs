@@ -7,8 +7,8 @@ use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 use serde::Serialize;
-use tipover::measures::overturn::{map_minima, MapMinima, Overturn};
-use tipover::measures::stability::EdgeSide;
+use tipover::support::overturn::{map_minima, MapMinima, Overturn};
+use tipover::support::stability::EdgeSide;
 use tipover::mechanics::{ContactSpec, EventKind, OverturnError};
 use tipover::scenarios::tilt::{tilt, TiltError, TiltResult};
 use tipover::vehicle::Vehicle;
@@ -359,7 +359,7 @@ pub fn minima_of(
     vehicle: &Vehicle,
     contacts: &ContactSpec,
     map: &[Point],
-) -> Result<MinimaPair, tipover::measures::stability::StabilityError> {
+) -> Result<MinimaPair, tipover::support::stability::StabilityError> {
     let rigid = tipover::mechanics::Model::new(vehicle, vehicle.straight(), contacts)
         .map(|m| m.is_rigid_body())
         .unwrap_or(false);

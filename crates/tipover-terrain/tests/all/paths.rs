@@ -51,7 +51,7 @@ fn a_circle_at_speed_takes_the_centripetal_angle_off_the_margin() {
             st.roll_margin_rad,
             want
         );
-        assert_eq!(st.roll_side, tipover::measures::stability::EdgeSide::Right);
+        assert_eq!(st.roll_side, tipover::support::stability::EdgeSide::Right);
         // Heading along the tangent (anticlockwise: 90 degrees past the radius).
         let (dx, dy) = (smp.point.a - cx, smp.point.b - cy);
         let tangent = dx.atan2(-dy);
@@ -89,7 +89,7 @@ fn speeding_up_tilts_the_gravity_back() {
         let want =
             (0.6f64 / 0.8).atan() - (smp.accel_along_m_s2 / tipover::STANDARD_GRAVITY_M_S2).atan();
         assert!((st.pitch_margin_rad - want).abs() < F32_HEIGHTS_TOL_RAD);
-        assert_eq!(st.pitch_side, tipover::measures::stability::EdgeSide::Rear);
+        assert_eq!(st.pitch_side, tipover::support::stability::EdgeSide::Rear);
     }
 }
 

@@ -190,7 +190,7 @@ fn on_a_ridge(s: f64) -> (f64, f64, f64, f64) {
     };
     let got = place(&dem, &tv, &p, true).unwrap();
     assert_eq!(got.method, Method::Core);
-    assert_eq!(got.roll_side, tipover::measures::stability::EdgeSide::Left);
+    assert_eq!(got.roll_side, tipover::support::stability::EdgeSide::Left);
     let roll_margin = (0.4f64 / 0.8).atan() - (s / 4.0).atan();
     let pitch_margin = (0.6f64 / 0.8).atan();
     // Negative roll lowers the left side.
@@ -264,7 +264,7 @@ fn a_lateral_acceleration_takes_its_angle_off_the_margin() {
             "{a}"
         );
         if a > 0.0 {
-            assert_eq!(got.roll_side, tipover::measures::stability::EdgeSide::Right);
+            assert_eq!(got.roll_side, tipover::support::stability::EdgeSide::Right);
         }
     }
 }

@@ -1,10 +1,10 @@
 //! The ground surfaces: a flat plane, a tilting platform with plates, a
-//! height field (bilinear), an obstacle on a base ground.
+//! height field (bicubic, continuously differentiable), an obstacle on a
+//! base ground.
 
-use glam::{DVec2, DVec3};
+use glam::DVec2;
 
-use super::Ground;
-use crate::geometry::math::sqrt;
+use super::{Ground, Plane, Surface};
 
 /// The plane z = 0 of its own frame. A sloped plane is this plane under a
 /// tilted gravity.
@@ -13,15 +13,14 @@ pub struct Flat;
 
 impl Ground for Flat {
     #[inline]
-    fn height_m(&self, _xy: DVec2) -> Option<f64> {
-        Some(0.0)
+    fn surface(&self, _xy: DVec2) -> Option<Surface> {
+        Some(Surface::planar(0.0, DVec2::ZERO))
     }
-    #[inline]
-    fn normal(&self, _xy: DVec2) -> Option<DVec3> {
-        Some(DVec3::Z)
-    }
-    fn is_flat(&self) -> bool {
-        true
+    fn plane(&self) -> Option<Plane> {
+        Some(Plane {
+            height_m: 0.0,
+            gradient: DVec2::ZERO,
+        })
     }
 }
 
@@ -96,19 +95,28 @@ impl Platform {
 }
 
 impl Ground for Platform {
-    fn height_m(&self, xy: DVec2) -> Option<f64> {
-        Some(self.plates_m[self.quadrant(xy)])
+    fn surface(&self, xy: DVec2) -> Option<Surface> {
+        Some(Surface::planar(self.plates_m[self.quadrant(xy)], DVec2::ZERO))
     }
-    fn normal(&self, _xy: DVec2) -> Option<DVec3> {
-        Some(DVec3::Z)
-    }
-    fn is_flat(&self) -> bool {
-        self.plates_m.iter().all(|p| *p == 0.0)
+    /// Plates all of one height are a plane at that height.
+    fn plane(&self) -> Option<Plane> {
+        let h = self.plates_m[0];
+        self.plates_m
+            .iter()
+            .all(|p| p.to_bits() == h.to_bits())
+            .then_some(Plane {
+                height_m: h,
+                gradient: DVec2::ZERO,
+            })
     }
 }
 
-/// A regular grid of heights, bilinear between the nodes. Node (i, j) is at
-/// `origin_m + (i dx, j dy)`; heights are row-major with i fastest.
+/// A regular grid of heights, interpolated by Catmull-Rom cubic
+/// convolution in each direction (Keys 1981, a = -1/2): the surface passes
+/// through every node, its gradient is continuous across cell borders (no
+/// crease at the nodes), and a quadratic surface is reproduced exactly.
+/// Node (i, j) is at `origin_m + (i dx, j dy)`; heights are row-major with
+/// i fastest. Beyond the outer nodes the grid is extended linearly.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeightField<'a> {
     origin_m: DVec2,
@@ -140,6 +148,65 @@ pub enum HeightFieldError {
         /// Index of the height.
         index: usize,
     },
+}
+
+/// Catmull-Rom weights of the four nodes around a fraction `t` of a cell
+/// (nodes -1, 0, 1, 2), with their first, second and third derivatives in
+/// `t`.
+pub fn catmull_rom(t: f64) -> [[f64; 4]; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [
+        [
+            0.5 * (-t + 2.0 * t2 - t3),
+            0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
+            0.5 * (t + 4.0 * t2 - 3.0 * t3),
+            0.5 * (-t2 + t3),
+        ],
+        [
+            0.5 * (-1.0 + 4.0 * t - 3.0 * t2),
+            0.5 * (-10.0 * t + 9.0 * t2),
+            0.5 * (1.0 + 8.0 * t - 9.0 * t2),
+            0.5 * (-2.0 * t + 3.0 * t2),
+        ],
+        [
+            0.5 * (4.0 - 6.0 * t),
+            0.5 * (-10.0 + 18.0 * t),
+            0.5 * (8.0 - 18.0 * t),
+            0.5 * (-2.0 + 6.0 * t),
+        ],
+        [-3.0, 9.0, -9.0, 3.0],
+    ]
+}
+
+/// The Catmull-Rom surface over a 4 x 4 block of heights `h[j][i]`
+/// (nodes -1..=2 of a cell in each direction) at fractions `fx`, `fy` of
+/// the cell, for cells of `cell_m`: height, gradient and curvature.
+pub fn bicubic(h: &[[f64; 4]; 4], fx: f64, fy: f64, cell_m: DVec2) -> Surface {
+    let (wx, wy) = (catmull_rom(fx), catmull_rom(fy));
+    // Along x first: each row's value and its derivatives in x.
+    let mut r = [[0.0; 4]; 4];
+    for (j, row) in h.iter().enumerate() {
+        for d in 0..4 {
+            r[d][j] = (0..4).map(|i| wx[d][i] * row[i]).sum();
+        }
+    }
+    let along_y = |v: &[f64; 4], d: usize| (0..4).map(|j| wy[d][j] * v[j]).sum::<f64>();
+    let (ix, iy) = (1.0 / cell_m.x, 1.0 / cell_m.y);
+    Surface {
+        height_m: along_y(&r[0], 0),
+        gradient: DVec2::new(along_y(&r[1], 0) * ix, along_y(&r[0], 1) * iy),
+        curvature: [
+            along_y(&r[2], 0) * ix * ix,
+            along_y(&r[1], 1) * ix * iy,
+            along_y(&r[0], 2) * iy * iy,
+        ],
+        third: [
+            along_y(&r[3], 0) * ix * ix * ix,
+            along_y(&r[2], 1) * ix * ix * iy,
+            along_y(&r[1], 2) * ix * iy * iy,
+            along_y(&r[0], 3) * iy * iy * iy,
+        ],
+    }
 }
 
 impl<'a> HeightField<'a> {
@@ -185,45 +252,36 @@ impl<'a> HeightField<'a> {
         Some((i, j, u.x - i as f64, u.y - j as f64))
     }
 
-    fn node(&self, i: usize, j: usize) -> f64 {
-        self.heights_m[j * self.nx + i]
+    /// The height of node (i, j), the grid extended linearly by one node
+    /// beyond its edges.
+    fn node(&self, i: isize, j: isize) -> f64 {
+        let (nx, ny) = (self.nx as isize, self.ny as isize);
+        let at = |i: isize, j: isize| self.heights_m[(j * nx + i) as usize];
+        let clamp = |i: isize, n: isize| i.clamp(0, n - 1);
+        let (ci, cj) = (clamp(i, nx), clamp(j, ny));
+        let mut h = at(ci, cj);
+        if i != ci {
+            let inner = if i < 0 { 1 } else { nx - 2 };
+            h += h - at(inner, cj);
+        }
+        if j != cj {
+            let inner = if j < 0 { 1 } else { ny - 2 };
+            h += at(clamp(i, nx), cj) - at(clamp(i, nx), inner);
+        }
+        h
     }
-
-    /// Height and its gradient (dz/dx, dz/dy) at `xy`.
-    pub fn height_and_gradient(&self, xy: DVec2) -> Option<(f64, DVec2)> {
-        let (i, j, fx, fy) = self.locate(xy)?;
-        let (h00, h10, h01, h11) = (
-            self.node(i, j),
-            self.node(i + 1, j),
-            self.node(i, j + 1),
-            self.node(i + 1, j + 1),
-        );
-        let h = h00 * (1.0 - fx) * (1.0 - fy)
-            + h10 * fx * (1.0 - fy)
-            + h01 * (1.0 - fx) * fy
-            + h11 * fx * fy;
-        let dx = ((h10 - h00) * (1.0 - fy) + (h11 - h01) * fy) / self.cell_m.x;
-        let dy = ((h01 - h00) * (1.0 - fx) + (h11 - h10) * fx) / self.cell_m.y;
-        Some((h, DVec2::new(dx, dy)))
-    }
-}
-
-fn normal_of_gradient(g: DVec2) -> DVec3 {
-    let n = DVec3::new(-g.x, -g.y, 1.0);
-    n / sqrt(n.length_squared())
 }
 
 impl Ground for HeightField<'_> {
-    fn height_m(&self, xy: DVec2) -> Option<f64> {
-        self.height_and_gradient(xy).map(|(h, _)| h)
-    }
-    fn normal(&self, xy: DVec2) -> Option<DVec3> {
-        self.height_and_gradient(xy)
-            .map(|(_, g)| normal_of_gradient(g))
-    }
-    fn height_and_normal(&self, xy: DVec2) -> Option<(f64, DVec3)> {
-        self.height_and_gradient(xy)
-            .map(|(h, g)| (h, normal_of_gradient(g)))
+    fn surface(&self, xy: DVec2) -> Option<Surface> {
+        let (i, j, fx, fy) = self.locate(xy)?;
+        let mut h = [[0.0; 4]; 4];
+        for (b, row) in h.iter_mut().enumerate() {
+            for (a, v) in row.iter_mut().enumerate() {
+                *v = self.node(i as isize + a as isize - 1, j as isize + b as isize - 1);
+            }
+        }
+        Some(bicubic(&h, fx, fy, self.cell_m))
     }
 }
 
@@ -253,46 +311,49 @@ pub struct Obstacle<G> {
 }
 
 impl<G: Ground> Obstacle<G> {
-    /// Height added at `xy` and its gradient.
-    fn rise(&self, xy: DVec2) -> (f64, DVec2) {
+    /// Height added at `xy`, its gradient and curvature.
+    fn rise(&self, xy: DVec2) -> Surface {
         let d = (xy - self.centre_m) / self.half_size_m;
         if !(d.x.abs() <= 1.0 && d.y.abs() <= 1.0) {
-            return (0.0, DVec2::ZERO);
+            return Surface::planar(0.0, DVec2::ZERO);
         }
         match self.shape {
-            ObstacleShape::Block => (self.height_m, DVec2::ZERO),
+            ObstacleShape::Block => Surface::planar(self.height_m, DVec2::ZERO),
             ObstacleShape::Bump => {
                 let pi = core::f64::consts::PI;
-                let (cx, cy) = (
-                    0.5 * (1.0 + libm::cos(pi * d.x)),
-                    0.5 * (1.0 + libm::cos(pi * d.y)),
+                let (hx, hy) = (self.half_size_m.x, self.half_size_m.y);
+                let (sx, cx) = libm::sincos(pi * d.x);
+                let (sy, cy) = libm::sincos(pi * d.y);
+                // Each factor 0.5 (1 + cos(pi u)) and its derivatives.
+                let (fx, fy) = (0.5 * (1.0 + cx), 0.5 * (1.0 + cy));
+                let (dfx, dfy) = (-0.5 * pi * sx / hx, -0.5 * pi * sy / hy);
+                let (ddfx, ddfy) = (-0.5 * pi * pi * cx / (hx * hx), -0.5 * pi * pi * cy / (hy * hy));
+                let (d3x, d3y) = (
+                    0.5 * pi * pi * pi * sx / (hx * hx * hx),
+                    0.5 * pi * pi * pi * sy / (hy * hy * hy),
                 );
-                let (dcx, dcy) = (
-                    -0.5 * pi * libm::sin(pi * d.x) / self.half_size_m.x,
-                    -0.5 * pi * libm::sin(pi * d.y) / self.half_size_m.y,
-                );
-                (
-                    self.height_m * cx * cy,
-                    DVec2::new(self.height_m * dcx * cy, self.height_m * cx * dcy),
-                )
+                let h = self.height_m;
+                Surface {
+                    height_m: h * fx * fy,
+                    gradient: DVec2::new(h * dfx * fy, h * fx * dfy),
+                    curvature: [h * ddfx * fy, h * dfx * dfy, h * fx * ddfy],
+                    third: [h * d3x * fy, h * ddfx * dfy, h * dfx * ddfy, h * fx * d3y],
+                }
             }
         }
     }
 }
 
 impl<G: Ground> Ground for Obstacle<G> {
-    fn height_m(&self, xy: DVec2) -> Option<f64> {
-        Some(self.base.height_m(xy)? + self.rise(xy).0)
-    }
-    fn normal(&self, xy: DVec2) -> Option<DVec3> {
-        let n = self.base.normal(xy)?;
-        let (_, g) = self.rise(xy);
-        if g == DVec2::ZERO {
-            return Some(n);
-        }
-        // Gradient of the base from its normal, plus the obstacle's.
-        let base = DVec2::new(-n.x / n.z, -n.y / n.z);
-        Some(normal_of_gradient(base + g))
+    fn surface(&self, xy: DVec2) -> Option<Surface> {
+        let b = self.base.surface(xy)?;
+        let r = self.rise(xy);
+        Some(Surface {
+            height_m: b.height_m + r.height_m,
+            gradient: b.gradient + r.gradient,
+            curvature: core::array::from_fn(|k| b.curvature[k] + r.curvature[k]),
+            third: core::array::from_fn(|k| b.third[k] + r.third[k]),
+        })
     }
 }
 
@@ -300,23 +361,65 @@ impl<G: Ground> Ground for Obstacle<G> {
 mod tests {
     use super::*;
 
+    /// z = 0.1 x - 0.2 y + 0.03 x^2 - 0.02 x y + 0.05 y^2 on 2 m cells:
+    /// cubic convolution reproduces a quadratic exactly (away from the
+    /// edges, where the grid is extended linearly), gradient and
+    /// curvature included.
     #[test]
-    fn bilinear_field_reproduces_a_plane_and_its_normal() {
-        // z = 0.1 x - 0.2 y on a 3 x 3 grid of 2 m cells.
-        let mut h = [0.0; 9];
-        for j in 0..3 {
-            for i in 0..3 {
-                h[j * 3 + i] = 0.1 * (2.0 * i as f64) - 0.2 * (2.0 * j as f64);
+    fn the_height_field_reproduces_a_quadratic_surface() {
+        let q = |x: f64, y: f64| 0.1 * x - 0.2 * y + 0.03 * x * x - 0.02 * x * y + 0.05 * y * y;
+        let n = 9;
+        let h: Vec<f64> = (0..n * n)
+            .map(|k| q(2.0 * (k % n) as f64, 2.0 * (k / n) as f64))
+            .collect();
+        let f = HeightField::new(DVec2::ZERO, DVec2::splat(2.0), n, n, &h).unwrap();
+        for p in [DVec2::new(5.3, 6.7), DVec2::new(8.0, 8.0), DVec2::new(3.99, 10.01)] {
+            let s = f.surface(p).unwrap();
+            assert!((s.height_m - q(p.x, p.y)).abs() < 1e-12, "{p}");
+            let g = DVec2::new(0.1 + 0.06 * p.x - 0.02 * p.y, -0.2 - 0.02 * p.x + 0.1 * p.y);
+            assert!((s.gradient - g).length() < 1e-12, "{p}");
+            let c = [0.06, -0.02, 0.1];
+            for k in 0..3 {
+                assert!((s.curvature[k] - c[k]).abs() < 1e-12, "{p} {k}");
             }
         }
-        let f = HeightField::new(DVec2::ZERO, DVec2::splat(2.0), 3, 3, &h).unwrap();
-        let p = DVec2::new(1.3, 2.7);
-        assert!((f.height_m(p).unwrap() - (0.13 - 0.54)).abs() < 1e-12);
-        let n = f.normal(p).unwrap();
-        let want = DVec3::new(-0.1, 0.2, 1.0).normalize();
-        assert!((n - want).length() < 1e-12);
         assert!(f.height_m(DVec2::new(-0.1, 0.0)).is_none());
-        assert!(f.height_m(DVec2::new(4.0, 4.0)).is_some());
+        assert!(f.height_m(DVec2::new(16.0, 16.0)).is_some());
+    }
+
+    /// On rough heights the surface and its gradient are continuous across
+    /// a cell border (no crease), and the gradient and curvature are the
+    /// derivatives of the height.
+    #[test]
+    fn the_height_field_is_smooth_across_cells() {
+        let n = 8;
+        let h: Vec<f64> = (0..n * n)
+            .map(|k| ((k * 7919) % 13) as f64 * 0.1 - ((k * 104729) % 7) as f64 * 0.05)
+            .collect();
+        let f = HeightField::new(DVec2::ZERO, DVec2::splat(1.5), n, n, &h).unwrap();
+        let border = 3.0 * 1.5;
+        for y in [2.2, 4.9, 7.1] {
+            let (a, b) = (
+                f.surface(DVec2::new(border - 1e-9, y)).unwrap(),
+                f.surface(DVec2::new(border + 1e-9, y)).unwrap(),
+            );
+            assert!((a.height_m - b.height_m).abs() < 1e-8);
+            assert!((a.gradient - b.gradient).length() < 1e-7, "{y}");
+        }
+        let p = DVec2::new(4.1, 5.3);
+        let e = 1e-5;
+        let s = f.surface(p).unwrap();
+        let sx = |d: f64| f.surface(p + DVec2::X * d).unwrap();
+        let sy = |d: f64| f.surface(p + DVec2::Y * d).unwrap();
+        let gx = (sx(e).height_m - sx(-e).height_m) / (2.0 * e);
+        let gy = (sy(e).height_m - sy(-e).height_m) / (2.0 * e);
+        assert!((s.gradient - DVec2::new(gx, gy)).length() < 1e-7);
+        let cxx = (sx(e).gradient.x - sx(-e).gradient.x) / (2.0 * e);
+        let cxy = (sy(e).gradient.x - sy(-e).gradient.x) / (2.0 * e);
+        let cyy = (sy(e).gradient.y - sy(-e).gradient.y) / (2.0 * e);
+        for (got, want) in s.curvature.iter().zip([cxx, cxy, cyy]) {
+            assert!((got - want).abs() < 1e-6, "{got} {want}");
+        }
     }
 
     #[test]
@@ -354,7 +457,7 @@ mod tests {
         let dy = (b.height_m(p + DVec2::Y * e).unwrap() - b.height_m(p - DVec2::Y * e).unwrap())
             / (2.0 * e);
         let n = b.normal(p).unwrap();
-        assert!((n - DVec3::new(-dx, -dy, 1.0).normalize()).length() < 1e-8);
+        assert!((n - glam::DVec3::new(-dx, -dy, 1.0).normalize()).length() < 1e-8);
         assert!((b.height_m(DVec2::ZERO).unwrap() - 0.1).abs() < 1e-15);
     }
 }

@@ -1,20 +1,21 @@
 //! One vehicle with its steering fixed, evaluated under any effective
-//! gravity on flat ground: the equilibrium of the statics core, and from it
-//! the indices, margins, wheel loads and energy margin. For one rigid body
-//! on rigid contacts the indices and margins take the closed forms of the
-//! support polygon ([`Support`], exact, about 70 ns), which the core's
-//! modes reproduce; otherwise they are the modes of the equilibrium.
+//! gravity on flat ground: the indices, margins, wheel loads and energy
+//! margin. For one rigid body on rigid contacts they take the closed forms
+//! of the support polygon ([`Support`], [`rigid_loads`]: exact, no
+//! iterations); otherwise they come from the statics core's equilibrium
+//! and its tipping modes.
 
 use glam::{DVec2, DVec3};
 
 use super::loads::{LoadError, WheelLoads};
-use super::modes::modes;
 use crate::ground::Flat;
-use crate::measures::energy::EnergyMargin;
-use crate::measures::stability::{Stability, StabilityError, Support, SupportPhase};
-use crate::mechanics::equilibrium::State;
-use crate::mechanics::kinematics::joint_held_by_friction;
-use crate::mechanics::{ContactSpec, Equilibrium, EquilibriumError, Model, ModelError, Solver};
+use crate::mechanics::friction::{joint_held_by_friction, joint_moment_nm};
+use crate::mechanics::{
+    ContactSpec, Equilibrium, EquilibriumError, Model, ModelError, Modes, Placement, Solver, State,
+};
+use crate::support::energy::EnergyMargin;
+use crate::support::loads::rigid_loads;
+use crate::support::stability::{EdgeSide, Stability, StabilityError, Support, SupportPhase};
 use crate::vehicle::stance::Stance;
 use crate::vehicle::{Steering, Vehicle};
 
@@ -26,8 +27,7 @@ pub struct Evaluator {
     stance: Stance,
     /// The closed-form support, for a rigid body on rigid contacts.
     rigid: Option<Support>,
-    /// The equilibrium on level ground, where every other one starts.
-    level: State,
+    /// A free joint whose braked wheels alone can hold it.
     held: bool,
 }
 
@@ -40,10 +40,15 @@ pub enum EvaluatorError {
     /// The vehicle's rigid geometry has no support.
     #[error(transparent)]
     Stability(#[from] StabilityError),
-    /// No equilibrium even on level ground.
-    #[error("no equilibrium on level ground: {0}")]
-    Level(EquilibriumError),
 }
+
+/// Where an evaluation holds the vehicle while it settles: its rear axle
+/// centre over the origin, its nose along x.
+const AT_ORIGIN: Placement = Placement {
+    site_m: DVec3::ZERO,
+    up: DVec3::Z,
+    heading: DVec3::X,
+};
 
 impl Evaluator {
     /// The vehicle with `steering` and `contacts`, standing on level ground
@@ -62,20 +67,11 @@ impl Evaluator {
         } else {
             None
         };
-        let solver = Solver::new(&model, &Flat);
-        let mut level = State::REFERENCE;
-        solver
-            .solve(
-                &mut level,
-                DVec3::new(0.0, 0.0, -crate::STANDARD_GRAVITY_M_S2),
-            )
-            .map_err(EvaluatorError::Level)?;
         Ok(Self {
             held: joint_held_by_friction(&model),
             model,
             stance,
             rigid,
-            level,
         })
     }
 
@@ -99,17 +95,37 @@ impl Evaluator {
         self.stance.cg_m
     }
 
-    /// True when a free joint is held by friction alone (no friction-free answer).
+    /// True when a free joint is held by friction alone wherever it carries
+    /// a moment (no friction-free answer there).
     pub fn held_by_friction(&self) -> bool {
         self.held
     }
 
     /// The equilibrium under `g` (m/s^2, in the rear body's frame on the
-    /// ground), reached from level ground.
+    /// ground), from level ground.
     pub fn equilibrium(&self, g: DVec3) -> Result<Equilibrium, EquilibriumError> {
-        let solver = Solver::new(&self.model, &Flat);
-        let mut s = self.level;
-        solver.solve(&mut s, g)
+        let mut s = State::REFERENCE;
+        self.equilibrium_from(&mut s, g)
+    }
+
+    /// The equilibrium under `g` from `state` (a warm start: the last
+    /// equilibrium of a sequence), which is left at it. The answer is that
+    /// of a start from level ground, to the solver's tolerance.
+    pub fn equilibrium_from(
+        &self,
+        state: &mut State,
+        g: DVec3,
+    ) -> Result<Equilibrium, EquilibriumError> {
+        Solver::new(&self.model, &Flat).place(&AT_ORIGIN, state, g)
+    }
+
+    /// True when the joint at `eq` carries a moment that only friction
+    /// holds.
+    fn friction_holds(&self, eq: &Equilibrium, g: DVec3) -> bool {
+        let w = self.model.mass_kg() * g.length();
+        self.held
+            && joint_moment_nm(&self.model, &Flat, crate::mechanics::Rigidity::Plane, eq, g)
+                .is_some_and(|m| m.abs() > 1e-6 * w * self.model.length_m())
     }
 
     /// Indices and margins under `g`.
@@ -117,14 +133,13 @@ impl Evaluator {
         if let Some(s) = &self.rigid {
             return s.evaluate(g);
         }
-        if !(g.is_finite() && g.z < 0.0) {
-            return Err(StabilityError::GravityNotIntoGround { normal_m_s2: g.z });
-        }
-        if self.held {
-            return Err(StabilityError::HeldByFriction);
-        }
-        let eq = self.equilibrium(g).map_err(no_equilibrium)?;
-        let m = modes(&self.model, &eq, g);
+        let eq = self.core_equilibrium(g)?;
+        self.measures_of(&eq, g)
+    }
+
+    /// Indices and margins of the equilibrium `eq` under `g`.
+    pub fn measures_of(&self, eq: &Equilibrium, g: DVec3) -> Result<Stability, StabilityError> {
+        let m = Modes::new(&self.model, eq, g).measures();
         let (Some(roll), Some(pitch)) = (m.roll, m.pitch) else {
             return Err(StabilityError::NoEdgeOfClass(if m.roll.is_none() {
                 "lateral"
@@ -138,9 +153,9 @@ impl Evaluator {
             (false, _) => SupportPhase::Rigid,
             (true, 0) => SupportPhase::AxleFree,
             (true, s) => SupportPhase::AxleAtStop(if s > 0 {
-                crate::measures::stability::EdgeSide::Right
+                EdgeSide::Right
             } else {
-                crate::measures::stability::EdgeSide::Left
+                EdgeSide::Left
             }),
         };
         Ok(Stability::from_parts(
@@ -156,12 +171,36 @@ impl Evaluator {
         ))
     }
 
+    fn core_equilibrium(&self, g: DVec3) -> Result<Equilibrium, StabilityError> {
+        if !(g.is_finite() && g.z < 0.0) {
+            return Err(StabilityError::GravityNotIntoGround { normal_m_s2: g.z });
+        }
+        let eq = self.equilibrium(g).map_err(no_equilibrium)?;
+        if self.friction_holds(&eq, g) {
+            return Err(StabilityError::HeldByFriction);
+        }
+        Ok(eq)
+    }
+
     /// Wheel loads under `g`.
     pub fn wheel_loads(&self, g: DVec3) -> Result<WheelLoads, LoadError> {
-        if self.held {
-            return Err(LoadError::HeldByFriction);
+        if self.rigid.is_some() {
+            let r = rigid_loads(&self.stance, self.model.mass_kg(), g)
+                .map_err(|_| LoadError::Tipping)?;
+            let wheels = [self.model.tyres()[0].wheels, self.model.tyres()[2].wheels];
+            let x = self.stance.longitudinal;
+            return Ok(WheelLoads::rigid(
+                &r,
+                wheels,
+                DVec3::new(x.x, x.y, 0.0),
+                self.model.mass_kg(),
+                g,
+            ));
         }
-        let eq = self.equilibrium(g).map_err(|_| LoadError::Tipping)?;
+        let eq = self.core_equilibrium(g).map_err(|e| match e {
+            StabilityError::HeldByFriction => LoadError::HeldByFriction,
+            _ => LoadError::Tipping,
+        })?;
         Ok(WheelLoads::of(&self.model, &eq, g))
     }
 
@@ -170,11 +209,8 @@ impl Evaluator {
         if let Some(s) = &self.rigid {
             return s.energy_margin(g);
         }
-        if self.held {
-            return Err(StabilityError::HeldByFriction);
-        }
-        let eq = self.equilibrium(g).map_err(no_equilibrium)?;
-        let m = modes(&self.model, &eq, g);
+        let eq = self.core_equilibrium(g)?;
+        let m = Modes::new(&self.model, &eq, g).measures();
         if !m.roll_energy_m.is_finite() {
             return Err(StabilityError::NoEdgeOfClass("lateral"));
         }

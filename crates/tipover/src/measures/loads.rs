@@ -1,10 +1,12 @@
-//! Wheel loads, lateral load transfer and friction demand of an equilibrium
-//! (SPEC section 10): the contact forces of the statics core, nothing else.
+//! Wheel loads, lateral load transfer and friction demand (MODEL section
+//! 10): of an equilibrium of the statics core, or of the closed form of a
+//! rigid body on a plane.
 
 use glam::DVec3;
 
-use crate::mechanics::continuation::friction_demand;
-use crate::mechanics::{Equilibrium, Model};
+use crate::mechanics::friction::{demand, friction_demand};
+use crate::mechanics::{Equilibrium, Model, Wheels};
+use crate::support::loads::RigidLoads;
 
 /// Normal load on each wheel, N: rear left, rear right, front left, front right.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -15,7 +17,7 @@ pub struct WheelLoads {
     /// 0 balanced, +1 or -1 when one side carries everything.
     pub ltr: f64,
     /// The friction coefficient the tyres must supply under their
-    /// tangential conditions (see [`friction_demand`]).
+    /// tangential conditions (see [`demand`]).
     pub friction_demand: f64,
     /// Which wheels have lifted.
     pub lifted: [bool; 4],
@@ -32,22 +34,37 @@ pub enum LoadError {
     HeldByFriction,
 }
 
+fn ltr(f: &[f64; 4]) -> f64 {
+    let left = f[0] + f[2];
+    let right = f[1] + f[3];
+    let total = left + right;
+    if total > 0.0 {
+        (right - left) / total
+    } else {
+        0.0
+    }
+}
+
 impl WheelLoads {
     /// The loads of `eq`, an equilibrium of `model` under `g`.
     pub fn of(model: &Model, eq: &Equilibrium, g: DVec3) -> Self {
-        let f = eq.loads_n;
-        let left = f[0] + f[2];
-        let right = f[1] + f[3];
-        let total = left + right;
         Self {
-            normal_n: f,
-            ltr: if total > 0.0 {
-                (right - left) / total
-            } else {
-                0.0
-            },
+            normal_n: eq.loads_n,
+            ltr: ltr(&eq.loads_n),
             friction_demand: friction_demand(model, eq, g),
             lifted: eq.lifted,
+        }
+    }
+
+    /// The closed-form loads of a rigid body on a plane (its normal the
+    /// frame's z, its heading along `x`) of mass `mass_kg` under `g`, with
+    /// the rear and front axles' `wheels`.
+    pub fn rigid(r: &RigidLoads, wheels: [Wheels; 2], x: DVec3, mass_kg: f64, g: DVec3) -> Self {
+        Self {
+            normal_n: r.normal_n,
+            ltr: ltr(&r.normal_n),
+            friction_demand: demand(&r.normal_n, wheels, DVec3::Z, x, g * mass_kg),
+            lifted: r.lifted,
         }
     }
 }

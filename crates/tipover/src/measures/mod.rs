@@ -1,15 +1,8 @@
-//! Measures from one equilibrium of the statics core (SPEC section 10): the
-//! tipping modes of the support in force and, per mode, the index and the
-//! force-angle margin; wheel loads, load transfer and friction demand; and
-//! the evaluator that gives them for a vehicle under any effective gravity.
-//! On a plane with rigid contacts the closed forms of SPEC sections 5-6 are
-//! their special case: the support polygon's indices and margins
-//! ([`stability`]), the static overturn angle ([`overturn`]) and the energy
-//! margin ([`energy`]).
+//! Measures of a vehicle under any effective gravity (MODEL section 10):
+//! the evaluator that gives the indices, margins, wheel loads and energy
+//! margin from the closed forms for a rigid body on a plane and from the
+//! statics core's equilibrium otherwise; the wheel loads, load transfer and
+//! friction demand of an equilibrium.
 
-pub mod energy;
 pub mod evaluator;
 pub mod loads;
-pub mod modes;
-pub mod overturn;
-pub mod stability;

@@ -1,45 +1,33 @@
-//! Overturn by continuation (SPEC section 10): the tilt (or slope) raised
+//! Overturn by continuation (MODEL section 10): the tilt (or slope) raised
 //! from level, the equilibrium followed from each step to the next, and the
-//! events found and bracketed: a tyre lifts, the joint reaches its stop,
-//! the vehicle slides, tips (no neighbouring equilibrium), or rolls away.
+//! events found where smooth functions of the equilibrium reach zero:
+//! - a tyre lifts where its spring's force does;
+//! - the joint reaches its stop where its distance to it does;
+//! - the vehicle slides where the friction it needs reaches the
+//!   coefficient given;
+//! - the vehicle tips where the weakest tipping mode's margin reaches zero,
+//!   or, on soft tyres, where its equilibrium loses its stiffness (the
+//!   smallest eigenvalue of the stiffness in the motions the conditions
+//!   allow reaches zero: a fold), whichever comes first.
 //!
-//! Between events the vehicle moves as a mechanism (rolling wheels, a
-//! joint). Each step starts from the configuration the last one reached,
-//! and a step that moves the vehicle far or loses the equilibrium is
-//! retried halved, so that the path is followed. A fall that a joint's stop
-//! catches is led through in joint steps (`catch_on_stop`), and the
-//! vehicle goes on from the stop. A wheel lifts where its load reaches
-//! zero; it lets go of the tangential force it held, so it may come down
-//! again a little further on.
+//! Each zero is found by the secant (regula falsi, Illinois) on the values
+//! either side, and where the far side has no equilibrium, by the secant
+//! through the last two values before it; no solve is taken as an answer
+//! past the loss of equilibrium. Between events the vehicle moves as a
+//! mechanism (rolling wheels, a joint), and its path is followed in steps
+//! short enough that the rolling is integrated. A fall that a joint's stop
+//! catches is led through in joint steps, the joint held at each, and the
+//! vehicle goes on from the stop.
 
 use glam::DVec3;
 
-use super::equilibrium::{Equilibrium, EquilibriumError, Solver, State};
-use super::model::{Model, Wheels};
+use super::config::angle_between;
+use super::friction::{friction_demand, joint_held_by_friction};
+use super::model::Model;
+use super::modes::Modes;
+use super::solver::{Equilibrium, EquilibriumError, Solver, State};
 use crate::ground::Ground;
-
-/// Which part of the vehicle an index refers to (SPEC section 9: with a roll
-/// joint each part tips about its own axes).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RollPart {
-    /// The whole vehicle.
-    Whole,
-    /// The part on the rear wheels (an articulated tractor's rear half).
-    Rear,
-    /// The part on the front wheels (an articulated tractor's front half).
-    Front,
-}
-
-impl RollPart {
-    /// Lower-case name, for tables.
-    pub fn name(self) -> &'static str {
-        match self {
-            RollPart::Whole => "whole",
-            RollPart::Rear => "rear-half",
-            RollPart::Front => "front-half",
-        }
-    }
-}
+use crate::support::stability::RollPart;
 
 /// What happened.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,13 +57,23 @@ impl EventKind {
     }
 }
 
-/// An event, bracketed.
+/// How a tip comes about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TipCause {
+    /// The effective gravity's line through the centre of gravity reached
+    /// a tipping axis of the support: the weakest mode's margin is zero.
+    Edge,
+    /// The equilibrium lost its stiffness first (a fold: tyres so soft that
+    /// the vehicle rolls over on them before its support's edge is reached).
+    Fold,
+}
+
+/// An event, found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Event {
     /// What happened.
     pub kind: EventKind,
-    /// Tilt at which it happened, rad (the last angle before it, to within
-    /// the bracket).
+    /// Tilt at which it happened, rad.
     pub angle_rad: f64,
     /// Which tyres carried load just before it (the support in force).
     pub loaded: [bool; 4],
@@ -83,9 +81,16 @@ pub struct Event {
     pub joint_rad: f64,
     /// For a tip: the part that goes first.
     pub part: RollPart,
+    /// For a tip: how.
+    pub cause: Option<TipCause>,
+    /// The weakest mode's margin just before it, rad.
+    pub margin_rad: f64,
     /// The state just before it (to evaluate the support in force there).
     pub state: State,
 }
+
+/// Most events recorded.
+pub const MAX_EVENTS: usize = 24;
 
 /// The result of raising the tilt.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -130,6 +135,20 @@ impl Overturn {
             .copied()
             .find(|e| pred(e.kind))
     }
+
+    fn push(&mut self, e: Event) {
+        if self.count < MAX_EVENTS {
+            self.events[self.count] = Some(e);
+            self.count += 1;
+        } else if matches!(e.kind, EventKind::Tip | EventKind::RollsAway) {
+            self.events[MAX_EVENTS - 1] = Some(e);
+        }
+        match e.kind {
+            EventKind::Tip => self.tip = Some(e),
+            EventKind::RollsAway => self.rolls_away = true,
+            _ => {}
+        }
+    }
 }
 
 /// Why no overturn angle can be given.
@@ -146,28 +165,24 @@ pub enum OverturnError {
     Equilibrium(EquilibriumError),
 }
 
-/// Most events recorded.
-pub const MAX_EVENTS: usize = 24;
-/// Tilt step of the continuation, rad (one degree).
-pub const TILT_STEP_RAD: f64 = core::f64::consts::PI / 180.0;
+/// The first tilt step, rad (two degrees).
+pub const TILT_STEP_RAD: f64 = 2.0 * core::f64::consts::PI / 180.0;
+/// The longest tilt step, rad (five degrees).
+const MAX_STEP_RAD: f64 = 5.0 * core::f64::consts::PI / 180.0;
 /// The tilt is raised to this, rad (89 degrees).
 pub const MAX_TILT_RAD: f64 = 89.0 * core::f64::consts::PI / 180.0;
-/// A step that moves the vehicle more than this (rad, or vehicle lengths)
-/// is retried halved, down to [`RETRY_STEP_RAD`].
-const MOTION_PER_STEP: f64 = 0.005;
-/// A tyre whose radial force is below this fraction of the weight is at
-/// its spring's free length (for letting go of its grip at a loss).
-const FREE_LENGTH: f64 = 1e-4;
+/// A step that turns a body by more than this is retried shorter, so that
+/// a mechanism's path (rolling wheels) is followed, rad.
+const MOTION_PER_STEP_RAD: f64 = 0.01;
+/// A step that turns a body by more than this has fallen (rad), or carried
+/// it this far (in its lengths): not a neighbouring equilibrium.
+const FALL: f64 = 0.05;
+/// The shortest step; a loss within it is the loss, rad.
+const MIN_STEP_RAD: f64 = 1e-4;
+/// Events are found to within this tilt, rad (1e-5 degree).
+pub const EVENT_TOL_RAD: f64 = 1e-5 * core::f64::consts::PI / 180.0;
 /// A fall onto a stop is led through in joint steps of this, rad.
-const LEAD_STEP_RAD: f64 = 0.25 * core::f64::consts::PI / 180.0;
-/// A failed step is retried halved down to this before the loss of
-/// equilibrium is bracketed, rad.
-const RETRY_STEP_RAD: f64 = TILT_STEP_RAD / 32.0;
-/// Bracket of a tip or roll-away, rad (1e-3 degrees: ten times finer than
-/// the 0.01 degree the events are asked to).
-pub const TIP_BRACKET_RAD: f64 = 1e-3 * core::f64::consts::PI / 180.0;
-/// Bracket of the other events, rad (0.005 degrees).
-pub const EVENT_BRACKET_RAD: f64 = 5e-3 * core::f64::consts::PI / 180.0;
+const LEAD_STEP_RAD: f64 = 0.5 * core::f64::consts::PI / 180.0;
 
 /// A path of gravities: the effective gravity in the ground's frame for a
 /// tilt, m/s^2.
@@ -182,443 +197,402 @@ impl<F: Fn(f64) -> DVec3> TiltPath for F {
     }
 }
 
-/// The friction coefficient the tyres must supply at an equilibrium, under
-/// their tangential conditions: the tangential part of the weight (in the
-/// ground's plane at the vehicle), split along and across the rear body's
-/// heading; the lateral part shared by every loaded tyre in proportion to
-/// its load, the longitudinal part by the tyres that can carry it (braked
-/// ones, and a differential's two wheels equally, so twice the lighter
-/// one's load). It is the demand of that one distribution, so it is at
-/// least the least demand: a sliding angle from it errs on the safe side.
-pub fn friction_demand(model: &Model, eq: &Equilibrium, g: DVec3) -> f64 {
-    let n = DVec3::Z;
-    let w = g * model.mass_kg;
-    let tangential = w - n * w.dot(n);
-    let x = eq.body_rotation[0].x_axis;
-    let x = (x - n * x.dot(n)).normalize();
-    let y = n.cross(x);
-    let (tx, ty) = (tangential.dot(x).abs(), tangential.dot(y).abs());
-    let total: f64 = eq.loads_n.iter().sum();
-    let mut long = 0.0;
-    for axle in 0..2 {
-        let (l, r) = (eq.loads_n[2 * axle], eq.loads_n[2 * axle + 1]);
-        long += match model.tyres[2 * axle].wheels {
-            Wheels::Braked => l + r,
-            Wheels::Differential => 2.0 * l.min(r),
-            Wheels::Rolling => 0.0,
-        };
-    }
-    let mu_y = if total > 0.0 {
-        ty / total
-    } else {
-        f64::INFINITY
-    };
-    let mu_x = if tx <= 1e-12 * w.length() {
-        0.0
-    } else if long > 0.0 {
-        tx / long
-    } else {
-        f64::INFINITY
-    };
-    libm::sqrt(mu_x * mu_x + mu_y * mu_y)
+/// A point of the path: tilt, state, equilibrium, and its weakest mode.
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    a: f64,
+    state: State,
+    eq: Equilibrium,
+    margin_rad: f64,
+    /// The weakest margin of the modes that end in an overturn, rad.
+    tip_margin_rad: f64,
+    part: RollPart,
 }
 
-/// A body turned by more than this between two steps has fallen (rad).
-const FALL_RAD: f64 = 0.02;
-/// The vehicle carried this far between two steps (in its lengths) has
-/// fallen or rolled.
-const FALL_TRAVEL: f64 = 0.02;
-
-/// A jump that turns the vehicle by less than this many radians per vehicle
-/// length it moves is rolling away, not tipping.
-pub(crate) const ROLL_TURN: f64 = 0.2;
-
-/// An equilibrium reached by a jump from `from` is not a neighbouring one
-/// (a fall that a stop catches is led through by [`catch_on_stop`]).
-fn jumped(
-    r: Result<Equilibrium, EquilibriumError>,
-    from: &Equilibrium,
-    model: &Model,
-) -> Result<Equilibrium, EquilibriumError> {
-    let eq = r?;
-    let angle = |a: glam::DMat3, b: glam::DMat3| {
-        let m = b * a.transpose();
-        libm::acos(((m.x_axis.x + m.y_axis.y + m.z_axis.z - 1.0) / 2.0).clamp(-1.0, 1.0))
-    };
-    let turned = [
-        angle(from.body_rotation[0], eq.body_rotation[0]),
-        angle(from.body_rotation[1], eq.body_rotation[1]),
-    ];
-    let travel =
-        (eq.state.config.position_m - from.state.config.position_m).length() / model.length_m;
-    if turned[0].max(turned[1]) > FALL_RAD || travel > FALL_TRAVEL {
-        // Carried off without turning (in radians per vehicle length moved):
-        // rolling away, even if a wheel lifted on the way (freeing a
-        // differential); turning: a fall.
-        let rolls_away = turned[0].max(turned[1]) < ROLL_TURN * travel;
-        return Err(EquilibriumError::NoNeighbour {
-            rolls_away,
-            turned_rad: turned,
-            stuck: false,
-        });
-    }
-    Ok(eq)
+/// The smooth functions whose zeros are the events.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Watch {
+    /// Tyre i's spring force, N.
+    Load(usize),
+    /// The joint's distance to its stop, rad.
+    Stop,
+    /// The friction coefficient given less the demand.
+    Slide(f64),
+    /// The weakest mode's margin, rad.
+    Margin,
+    /// The stability (squared, signed, so that it falls linearly into a
+    /// fold).
+    Stiffness,
 }
 
-/// The equilibrium under `g` from `from` with the grip of every tyre at its
-/// spring's free length let go, if that is a neighbouring one. A tyre is at
-/// its free length when its radial force is below [`FREE_LENGTH`] of the
-/// weight and a tenth of its load.
-fn regrip<G: Ground + ?Sized>(
-    model: &Model,
-    solver: &Solver<'_, G>,
-    from: &State,
-    from_eq: &Equilibrium,
-    g: glam::DVec3,
-) -> Option<(State, Equilibrium)> {
-    let w = model.mass_kg * g.length();
-    let mut st = *from;
-    let mut any = false;
-    for i in 0..4 {
-        // At its free length the spring carries almost none of the tyre's
-        // load: the sideways grip, through the spring's tilted axis, does.
-        let free =
-            from_eq.radial_n[i] < FREE_LENGTH * w && from_eq.radial_n[i] < 0.1 * from_eq.loads_n[i];
-        if !from_eq.lifted[i] && free && st.release(i) {
-            any = true;
+/// How far the path moved between two equilibria: the most a body turned,
+/// rad, or the travel in lengths.
+fn moved(model: &Model, a: &Equilibrium, b: &Equilibrium) -> f64 {
+    let t = angle_between(a.body_rotation[0], b.body_rotation[0])
+        .max(angle_between(a.body_rotation[1], b.body_rotation[1]));
+    let travel = (b.state.config.position_m - a.state.config.position_m).length() / model.length_m;
+    t.max(travel)
+}
+
+/// The following of one tilt path.
+struct Follow<'a, G: ?Sized, P> {
+    model: &'a Model,
+    ground: &'a G,
+    solver: Solver<'a, G>,
+    path: &'a P,
+    friction: Option<f64>,
+    held: bool,
+}
+
+impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
+    fn point(&self, a: f64, state: State, eq: Equilibrium) -> Point {
+        let m = Modes::new(self.model, &eq, self.path.gravity_m_s2(a)).measures();
+        Point {
+            a,
+            state,
+            eq,
+            margin_rad: m.margin_rad(),
+            tip_margin_rad: m.tip_margin_rad,
+            part: m.weakest().map_or(RollPart::Whole, |w| w.part),
         }
     }
-    if !any {
-        return None;
-    }
-    let eq = jumped(solver.solve(&mut st, g), from_eq, model).ok()?;
-    Some((st, eq))
-}
 
-/// The equilibrium that a fall from `from` reaches under `g` when a
-/// joint's stop catches it, if it does (a pivoting axle's chassis rolling
-/// onto its stop once a tyre tips onto its edge). The fall is a mechanism of
-/// one degree of freedom, the joint angle, with the wheels rolling: it is
-/// led from where it starts to either stop in steps of [`LEAD_STEP_RAD`],
-/// the joint held at each, so that the rolling is integrated along the way;
-/// then the joint is let go. The way down in energy is taken.
-fn catch_on_stop<G: Ground + ?Sized>(
-    model: &Model,
-    ground: &G,
-    from: &State,
-    from_eq: &Equilibrium,
-    g: glam::DVec3,
-) -> Option<(State, Equilibrium)> {
-    let j = model.joint?;
-    let stop = j.stop_rad?;
-    if from_eq.at_stop != 0 {
-        return None;
+    /// The equilibrium at `a` from `from`, if it is a neighbouring one.
+    fn step(&self, from: &Point, a: f64) -> Result<Point, EquilibriumError> {
+        let mut s = from.state;
+        let eq = self.solver.solve(&mut s, self.path.gravity_m_s2(a))?;
+        if moved(self.model, &from.eq, &eq) > FALL {
+            let t = angle_between(from.eq.body_rotation[0], eq.body_rotation[0]);
+            let travel = (eq.state.config.position_m - from.eq.state.config.position_m).length()
+                / self.model.length_m;
+            return Err(EquilibriumError::NoNeighbour {
+                rolls_away: t < super::solver::ROLL_TURN * travel,
+                turned_rad: [t; 2],
+            });
+        }
+        Ok(self.point(a, s, eq))
     }
-    let free = Solver::new(model, ground);
-    let e0 = free.energy_j(from, g)?;
-    let mut best: Option<(State, Equilibrium, f64)> = None;
-    for sign in [1.0, -1.0] {
-        let (q0, q1) = (from.config.joint_rad, sign * stop);
-        let n = libm::ceil((q1 - q0).abs() / LEAD_STEP_RAD).max(1.0) as usize;
-        let mut st = *from;
-        let mut led = true;
-        for k in 1..=n {
-            let q = q0 + (q1 - q0) * (k as f64 / n as f64);
-            let held = Solver::new(model, ground).with_joint_held(Some(q));
-            if held.solve(&mut st, g).is_err() {
-                led = false;
+
+    fn value(&self, w: Watch, p: &Point) -> f64 {
+        match w {
+            Watch::Load(i) => p.eq.radial_n[i],
+            Watch::Stop => {
+                let stop = self.model.joint.and_then(|j| j.stop_rad).unwrap_or(f64::INFINITY);
+                if p.eq.at_stop != 0 {
+                    0.0
+                } else {
+                    stop - p.eq.joint_rad.abs()
+                }
+            }
+            Watch::Slide(mu) => mu - friction_demand(self.model, &p.eq, self.path.gravity_m_s2(p.a)),
+            Watch::Margin => p.tip_margin_rad,
+            Watch::Stiffness => p.eq.stability * p.eq.stability.abs(),
+        }
+    }
+
+    /// True when `w` has reached its event at `p`.
+    fn reached(&self, w: Watch, p: &Point) -> bool {
+        match w {
+            Watch::Load(i) => p.eq.lifted[i],
+            Watch::Stop => p.eq.at_stop != 0,
+            _ => !(self.value(w, p) > 0.0),
+        }
+    }
+
+    /// Where `w` reaches zero between `lo` (before it) and `hi` (where it
+    /// has, or where there is no equilibrium: `None`), with `prev` a point
+    /// before `lo` for the secant when `hi` has no value: the tilt and the
+    /// last point before it.
+    fn find(&self, w: Watch, mut lo: Point, mut prev: Option<Point>, hi: (f64, Option<Point>)) -> (f64, Point) {
+        let (mut ha, mut hv) = (hi.0, hi.1.map(|p| self.value(w, &p)));
+        let mut lv = self.value(w, &lo);
+        // Illinois: a side kept twice has its value halved.
+        let mut kept_hi = 0;
+        for _ in 0..60 {
+            if ha - lo.a <= EVENT_TOL_RAD {
                 break;
             }
+            let secant = match hv {
+                Some(v) if lv - v != 0.0 => Some(lo.a + (ha - lo.a) * lv / (lv - v)),
+                _ => prev.and_then(|p| {
+                    let pv = self.value(w, &p);
+                    (pv - lv != 0.0 && pv > lv).then(|| lo.a + (lo.a - p.a) * lv / (pv - lv))
+                }),
+            };
+            let mid = 0.5 * (lo.a + ha);
+            let margin = 0.01 * (ha - lo.a);
+            let t = match secant {
+                Some(t) if t > lo.a + margin && t < ha - margin => t,
+                Some(t) if t >= ha - margin && t < ha => ha - margin,
+                Some(t) if t <= lo.a + margin && t > lo.a => lo.a + margin,
+                _ => mid,
+            };
+            match self.step(&lo, t) {
+                Ok(p) if !self.reached(w, &p) => {
+                    prev = Some(lo);
+                    lo = p;
+                    lv = self.value(w, &lo);
+                    if kept_hi > 0 {
+                        if let Some(v) = hv.as_mut() {
+                            *v *= 0.5;
+                        }
+                    }
+                    kept_hi += 1;
+                    if lv.abs() <= 1e-12 {
+                        break;
+                    }
+                }
+                Ok(p) => {
+                    ha = t;
+                    hv = Some(self.value(w, &p));
+                    kept_hi = 0;
+                }
+                Err(_) => {
+                    ha = t;
+                    hv = None;
+                    kept_hi = 0;
+                }
+            }
         }
-        if !led {
-            continue;
+        (0.5 * (lo.a + ha), lo)
+    }
+
+    fn event(&self, kind: EventKind, at: f64, before: &Point, cause: Option<TipCause>) -> Event {
+        Event {
+            kind,
+            angle_rad: at,
+            loaded: before.eq.lifted.map(|x| !x),
+            joint_rad: before.eq.joint_rad,
+            part: before.part,
+            cause,
+            margin_rad: before.margin_rad,
+            state: before.state,
         }
-        let Ok(eq) = free.solve(&mut st, g) else {
-            continue;
+    }
+
+    /// The watches in force at `p` (no slide once it has slid).
+    fn watches(&self, p: &Point, slid: bool) -> ([Option<Watch>; 8], usize) {
+        let mut w = [None; 8];
+        let mut n = 0;
+        for i in 0..4 {
+            if !p.eq.lifted[i] {
+                w[n] = Some(Watch::Load(i));
+                n += 1;
+            }
+        }
+        if self.model.joint.is_some_and(|j| j.stop_rad.is_some()) && p.eq.at_stop == 0 {
+            w[n] = Some(Watch::Stop);
+            n += 1;
+        }
+        if let (Some(mu), false) = (self.friction, slid) {
+            w[n] = Some(Watch::Slide(mu));
+            n += 1;
+        }
+        w[n] = Some(Watch::Margin);
+        w[n + 1] = Some(Watch::Stiffness);
+        (w, n + 2)
+    }
+
+    fn kind_of(w: Watch, hi: Option<&Point>) -> EventKind {
+        match w {
+            Watch::Load(i) => EventKind::Lift(i),
+            Watch::Stop => EventKind::Stop(hi.map_or(1, |p| p.eq.at_stop)),
+            Watch::Slide(_) => EventKind::Slide,
+            Watch::Margin | Watch::Stiffness => EventKind::Tip,
+        }
+    }
+
+    /// Raise the tilt from `level`.
+    fn run(&self, level: Point, mut on_step: impl FnMut(f64, &Equilibrium)) -> Result<Overturn, OverturnError> {
+        let mut out = Overturn {
+            events: [None; MAX_EVENTS],
+            count: 0,
+            tip: None,
+            rolls_away: false,
         };
-        let e = free.energy_j(&st, g).unwrap_or(f64::INFINITY);
-        if eq.at_stop != 0 && e < e0 && best.as_ref().is_none_or(|b| e < b.2) {
-            best = Some((st, eq, e));
+        on_step(0.0, &level.eq);
+        let (mut lo, mut prev) = (level, None::<Point>);
+        let mut step = TILT_STEP_RAD;
+        let mut slid = self.friction.is_some_and(|mu| self.value(Watch::Slide(mu), &level) <= 0.0);
+        loop {
+            if lo.a >= MAX_TILT_RAD {
+                return Ok(out);
+            }
+            let a = (lo.a + step).min(MAX_TILT_RAD);
+            match self.step(&lo, a) {
+                Ok(p) if moved(self.model, &lo.eq, &p.eq) > MOTION_PER_STEP_RAD && step > MIN_STEP_RAD => {
+                    step *= 0.5;
+                }
+                Ok(p) => {
+                    if self.held && self.joint_needs_holding(&p) {
+                        return Err(OverturnError::HeldByFriction);
+                    }
+                    // The watched functions that reached their zeros within
+                    // the step, in the order they did.
+                    let (ws, nw) = self.watches(&lo, slid);
+                    let mut found: [(f64, Option<Event>); 8] = [(f64::INFINITY, None); 8];
+                    let mut nf = 0;
+                    for w in ws[..nw].iter().flatten() {
+                        if self.reached(*w, &p) {
+                            let (at, before) = self.find(*w, lo, prev, (a, Some(p)));
+                            let kind = Self::kind_of(*w, Some(&p));
+                            let cause = (kind == EventKind::Tip).then(|| Self::cause(*w));
+                            found[nf] = (at, Some(self.event(kind, at, &before, cause)));
+                            nf += 1;
+                        }
+                    }
+                    found[..nf].sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+                    let mut tipped = false;
+                    for (_, e) in found[..nf].iter() {
+                        let Some(e) = e else { continue };
+                        if tipped {
+                            break;
+                        }
+                        if e.kind == EventKind::Slide {
+                            slid = true;
+                        }
+                        tipped = e.kind == EventKind::Tip;
+                        out.push(*e);
+                    }
+                    if tipped {
+                        return Ok(out);
+                    }
+                    on_step(a, &p.eq);
+                    prev = Some(lo);
+                    lo = p;
+                    step = if nf > 0 {
+                        TILT_STEP_RAD
+                    } else {
+                        (step * 1.5).min(MAX_STEP_RAD)
+                    };
+                }
+                Err(_) if step > MIN_STEP_RAD => step *= 0.5,
+                Err(e) => {
+                    // The equilibrium is lost within the last short step.
+                    if let Some((next, kind)) = self.catch_on_stop(&lo, a) {
+                        out.push(self.event(kind, lo.a, &lo, None));
+                        on_step(next.a, &next.eq);
+                        prev = None;
+                        lo = next;
+                        step = TILT_STEP_RAD;
+                        continue;
+                    }
+                    if let EquilibriumError::NoNeighbour { rolls_away: true, .. } = e {
+                        out.push(self.event(EventKind::RollsAway, lo.a, &lo, None));
+                        return Ok(out);
+                    }
+                    let EquilibriumError::NoNeighbour { .. } = e else {
+                        return Err(OverturnError::Equilibrium(e));
+                    };
+                    // A tip: where the weakest margin, or the stiffness,
+                    // goes to zero from before the loss.
+                    let (mut best, mut why) = (a, TipCause::Fold);
+                    for w in [Watch::Margin, Watch::Stiffness] {
+                        let (at, _) = self.find(w, lo, prev, (a, None));
+                        if at < best {
+                            best = at;
+                            why = Self::cause(w);
+                        }
+                    }
+                    out.push(self.event(EventKind::Tip, best, &lo, Some(why)));
+                    return Ok(out);
+                }
+            }
         }
     }
-    best.map(|(s, e, _)| (s, e))
-}
 
-/// How far the vehicle moved from `a` to `b`: the most a body turned, rad,
-/// or its travel, in vehicle lengths.
-fn moved(a: &Equilibrium, b: &Equilibrium, model: &Model) -> f64 {
-    let angle = |x: glam::DMat3, y: glam::DMat3| {
-        let m = y * x.transpose();
-        libm::acos(((m.x_axis.x + m.y_axis.y + m.z_axis.z - 1.0) / 2.0).clamp(-1.0, 1.0))
-    };
-    let turned = angle(a.body_rotation[0], b.body_rotation[0])
-        .max(angle(a.body_rotation[1], b.body_rotation[1]));
-    let travel = (b.state.config.position_m - a.state.config.position_m).length() / model.length_m;
-    turned.max(travel)
-}
-
-fn part_of(model: &Model, turned: [f64; 2]) -> RollPart {
-    if model.joint.is_none() || model.bodies[1].mass_kg <= 0.0 {
-        return RollPart::Whole;
+    fn cause(w: Watch) -> TipCause {
+        if w == Watch::Stiffness {
+            TipCause::Fold
+        } else {
+            TipCause::Edge
+        }
     }
-    if turned[1] > 1.5 * turned[0] {
-        RollPart::Front
-    } else if turned[0] > 1.5 * turned[1] {
-        RollPart::Rear
-    } else {
-        RollPart::Whole
+
+    /// True when the joint at `p` carries a moment (about its axis, from
+    /// the weight and the springs) that only the braked wheels' grip holds.
+    fn joint_needs_holding(&self, p: &Point) -> bool {
+        let w = self.model.mass_kg * crate::STANDARD_GRAVITY_M_S2;
+        let g = self.path.gravity_m_s2(p.a);
+        super::friction::joint_moment_nm(self.model, self.ground, self.solver.rigidity, &p.eq, g)
+            .is_some_and(|m| m.abs() > 1e-6 * w * self.model.length_m)
+    }
+
+    /// The equilibrium that a fall from `from` reaches at tilt `a` when a
+    /// joint's stop catches it, if it does: the fall led from where it
+    /// starts to either stop in joint steps, the joint held at each, so
+    /// that the rolling is integrated along the way; then the joint let go
+    /// on its stop. The way down in energy is taken.
+    fn catch_on_stop(&self, from: &Point, a: f64) -> Option<(Point, EventKind)> {
+        let j = self.model.joint?;
+        let stop = j.stop_rad?;
+        if from.eq.at_stop != 0 {
+            return None;
+        }
+        let g = self.path.gravity_m_s2(a);
+        let e0 = self.solver.energy_j(&from.state.config, g)?;
+        let mut best: Option<(Point, f64, i8)> = None;
+        for sign in [1i8, -1] {
+            let (q0, q1) = (from.eq.joint_rad, f64::from(sign) * stop);
+            let n = libm::ceil((q1 - q0).abs() / LEAD_STEP_RAD).max(1.0) as usize;
+            let mut st = from.state;
+            let mut led = true;
+            for k in 1..=n {
+                let q = q0 + (q1 - q0) * (k as f64 / n as f64);
+                let held = self.solver.with_joint_held(Some(q));
+                if let Err(e) = held.solve(&mut st, g) {
+                    #[cfg(feature = "std")]
+                    std::eprintln!("catch sign {sign} q {q}: {e:?}");
+                    led = false;
+                    break;
+                }
+            }
+            if !led {
+                continue;
+            }
+            st.stop = sign;
+            let Ok(eq) = self.solver.solve(&mut st, g) else {
+                continue;
+            };
+            let Some(e) = self.solver.energy_j(&st.config, g) else {
+                continue;
+            };
+            if eq.at_stop != 0 && e < e0 && best.as_ref().is_none_or(|b| e < b.1) {
+                best = Some((self.point(a, st, eq), e, eq.at_stop));
+            }
+        }
+        best.map(|(p, _, s)| (p, EventKind::Stop(s)))
     }
 }
 
 /// Raise the tilt from level along `path`, following the equilibrium of
-/// `model` on `ground`; with `friction`, report where sliding starts.
-/// `on_step` sees every equilibrium of the steps (tilt, equilibrium).
+/// `model` on `ground`, the vehicle set down on it at level; with
+/// `friction`, report where sliding starts. `on_step` sees every
+/// equilibrium of the steps (tilt, equilibrium).
 pub fn overturn<G: Ground + ?Sized>(
     model: &Model,
     ground: &G,
     path: &impl TiltPath,
     friction: Option<f64>,
-    mut on_step: impl FnMut(f64, &Equilibrium),
+    on_step: impl FnMut(f64, &Equilibrium),
 ) -> Result<Overturn, OverturnError> {
-    if super::kinematics::joint_held_by_friction(model) {
+    let solver = Solver::new(model, ground);
+    let g0 = path.gravity_m_s2(0.0);
+    let mut state = super::placement::set_down(model, ground);
+    let level = solver
+        .place(&super::placement::at_origin(model, ground, &state), &mut state, g0)
+        .map_err(OverturnError::Level)?;
+    let follow = Follow {
+        model,
+        ground,
+        solver: solver.with_limits(MAX_STEP_RAD * 4.0 + 0.2, 0.2),
+        path,
+        friction,
+        held: joint_held_by_friction(model),
+    };
+    let start = follow.point(0.0, state, level);
+    if follow.held && follow.joint_needs_holding(&start) {
         return Err(OverturnError::HeldByFriction);
     }
-    // A step's solve that has turned a body by more than a jump may (and
-    // the stops allow) has lost its equilibrium: give up then, not after
-    // the fall.
-    let stop = model.joint.and_then(|j| j.stop_rad).unwrap_or(0.0);
-    let fast =
-        Solver::new(model, ground).with_limits(2.0 * stop + 5.0 * FALL_RAD, 5.0 * FALL_TRAVEL);
-    let solver = &fast;
-    let mut state = State::REFERENCE;
-    let level = Solver::new(model, ground)
-        .solve(&mut state, path.gravity_m_s2(0.0))
-        .map_err(OverturnError::Level)?;
-    on_step(0.0, &level);
-    let mut out = Overturn {
-        events: [None; MAX_EVENTS],
-        count: 0,
-        tip: None,
-        rolls_away: false,
-    };
-    // Events past the most kept are dropped, except the loss of
-    // equilibrium, which takes the last place.
-    let push = |out: &mut Overturn, e: Event| {
-        if out.count < MAX_EVENTS {
-            out.events[out.count] = Some(e);
-            out.count += 1;
-        } else if matches!(e.kind, EventKind::Tip | EventKind::RollsAway) {
-            out.events[MAX_EVENTS - 1] = Some(e);
-        }
-    };
-    let demand = |eq: &Equilibrium, a: f64| friction_demand(model, eq, path.gravity_m_s2(a));
-    let mut slid = friction.is_some_and(|mu| demand(&level, 0.0) > mu);
-    let (mut lo, mut lo_state, mut lo_eq) = (0.0, state, level);
-    let mut step = TILT_STEP_RAD;
-    let mut a = step;
-    while a <= MAX_TILT_RAD + 1e-12 {
-        let mut s = lo_state;
-        match jumped(solver.solve(&mut s, path.gravity_m_s2(a)), &lo_eq, model) {
-            Ok(eq) if step > RETRY_STEP_RAD && moved(&lo_eq, &eq, model) > MOTION_PER_STEP => {
-                // The vehicle moves as a mechanism (rolling wheels, a joint):
-                // its path is integrated step by step, so the steps are kept
-                // short enough to follow it.
-                step *= 0.5;
-                a = lo + step;
-            }
-            Ok(eq) => {
-                // Events between lo and a, in the order they come.
-                let mut found: [(f64, Option<Event>); 6] = [(f64::INFINITY, None); 6];
-                let mut nf = 0;
-                let bracket = |pred: &dyn Fn(&Equilibrium, f64) -> bool, kind: EventKind| {
-                    let (mut l, mut h) = (lo, a);
-                    let (mut ls, mut leq) = (lo_state, lo_eq);
-                    while h - l > EVENT_BRACKET_RAD {
-                        let mid = 0.5 * (l + h);
-                        let mut st = ls;
-                        match solver.solve(&mut st, path.gravity_m_s2(mid)) {
-                            Ok(e) if !pred(&e, mid) => {
-                                l = mid;
-                                ls = st;
-                                leq = e;
-                            }
-                            _ => h = mid,
-                        }
-                    }
-                    (
-                        l,
-                        Event {
-                            kind,
-                            angle_rad: 0.5 * (l + h),
-                            loaded: leq.lifted.map(|x| !x),
-                            joint_rad: leq.joint_rad,
-                            part: RollPart::Whole,
-                            state: ls,
-                        },
-                    )
-                };
-                for i in 0..4 {
-                    // A wheel lifts where its load goes to zero (it may come
-                    // down again, having let go of its grip).
-                    let off = |e: &Equilibrium| e.lifted[i] || e.released[i];
-                    if !lo_eq.lifted[i] && off(&eq) {
-                        let (at, e) = bracket(&|e: &Equilibrium, _| off(e), EventKind::Lift(i));
-                        found[nf] = (at, Some(e));
-                        nf += 1;
-                    }
-                }
-                if lo_eq.at_stop == 0 && eq.at_stop != 0 {
-                    let (at, e) = bracket(
-                        &|e: &Equilibrium, _| e.at_stop != 0,
-                        EventKind::Stop(eq.at_stop),
-                    );
-                    found[nf] = (at, Some(e));
-                    nf += 1;
-                }
-                if let Some(mu) = friction {
-                    if !slid && demand(&eq, a) > mu {
-                        slid = true;
-                        let (at, e) = bracket(
-                            &|e: &Equilibrium, ang| demand(e, ang) > mu,
-                            EventKind::Slide,
-                        );
-                        found[nf] = (at, Some(e));
-                        nf += 1;
-                    }
-                }
-                found[..nf].sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-                for (_, e) in found[..nf].iter() {
-                    if let Some(e) = e {
-                        push(&mut out, *e);
-                    }
-                }
-                on_step(a, &eq);
-                lo = a;
-                lo_state = s;
-                lo_eq = eq;
-                step = TILT_STEP_RAD;
-                a = (lo + step).min(MAX_TILT_RAD.max(lo));
-                if lo >= MAX_TILT_RAD {
-                    break;
-                }
-            }
-            Err(EquilibriumError::NoNeighbour { .. }) if step > RETRY_STEP_RAD => {
-                // A long step may lose a neighbouring equilibrium that
-                // shorter ones keep (a mechanism moving far within a step):
-                // halve it before taking the loss as real.
-                step *= 0.5;
-                a = lo + step;
-            }
-            Err(EquilibriumError::NoNeighbour { .. }) => {
-                // Bracket the loss of equilibrium, continuing from below.
-                let (mut l, mut h) = (lo, a);
-                let (mut ls, mut leq) = (lo_state, lo_eq);
-                let mut last = (false, [0.0; 2]);
-                while h - l > TIP_BRACKET_RAD {
-                    let mid = 0.5 * (l + h);
-                    let mut st = ls;
-                    match jumped(solver.solve(&mut st, path.gravity_m_s2(mid)), &leq, model) {
-                        Ok(e) => {
-                            l = mid;
-                            ls = st;
-                            leq = e;
-                        }
-                        Err(EquilibriumError::NoNeighbour {
-                            rolls_away,
-                            turned_rad,
-                            ..
-                        }) => {
-                            h = mid;
-                            last = (rolls_away, turned_rad);
-                        }
-                        Err(e) => return Err(OverturnError::Equilibrium(e)),
-                    }
-                }
-                if last == (false, [0.0; 2]) {
-                    // Every bisection solved: the failure at `a` decides.
-                    let mut st = ls;
-                    if let Err(EquilibriumError::NoNeighbour {
-                        rolls_away,
-                        turned_rad,
-                        ..
-                    }) = jumped(solver.solve(&mut st, path.gravity_m_s2(h)), &leq, model)
-                    {
-                        last = (rolls_away, turned_rad);
-                    }
-                }
-                // Two ways on past a lost equilibrium. A tyre at its spring's
-                // free length may hold the vehicle by its sideways grip alone
-                // (through the spring's tilted axis) until that fails: let it
-                // go, and the vehicle may stand on (the tyre comes down again
-                // without the force it held). Or a joint's stop catches the
-                // fall (a pivoting axle's chassis rolling onto its stop once
-                // a tyre tips onto its edge): the vehicle goes on from the
-                // stop.
-                let g = path.gravity_m_s2(h);
-                let on = regrip(model, solver, &ls, &leq, g)
-                    .map(|r| (r, None))
-                    .or_else(|| {
-                        catch_on_stop(model, ground, &ls, &leq, g).map(|r| (r, Some(r.1.at_stop)))
-                    });
-                if let Some(((st, eq), stop)) = on {
-                    let at = |kind| Event {
-                        kind,
-                        angle_rad: 0.5 * (l + h),
-                        loaded: leq.lifted.map(|x| !x),
-                        joint_rad: leq.joint_rad,
-                        part: RollPart::Whole,
-                        state: ls,
-                    };
-                    match stop {
-                        Some(side) => push(&mut out, at(EventKind::Stop(side))),
-                        None => {
-                            for i in 0..4 {
-                                if !leq.lifted[i] && (eq.lifted[i] || eq.released[i]) {
-                                    push(&mut out, at(EventKind::Lift(i)));
-                                }
-                            }
-                        }
-                    }
-                    on_step(h, &eq);
-                    lo = h;
-                    lo_state = st;
-                    lo_eq = eq;
-                    step = TILT_STEP_RAD;
-                    a = (lo + step).min(MAX_TILT_RAD.max(lo));
-                    if lo >= MAX_TILT_RAD {
-                        break;
-                    }
-                    continue;
-                }
-                // The part that goes first: from a search well past the tip.
-                let mut st = ls;
-                let far = (l + TILT_STEP_RAD).min(MAX_TILT_RAD);
-                let turned = match solver.solve(&mut st, path.gravity_m_s2(far)) {
-                    Err(EquilibriumError::NoNeighbour { turned_rad, .. }) => turned_rad,
-                    _ => last.1,
-                };
-                let e = Event {
-                    kind: if last.0 {
-                        EventKind::RollsAway
-                    } else {
-                        EventKind::Tip
-                    },
-                    angle_rad: 0.5 * (l + h),
-                    loaded: leq.lifted.map(|x| !x),
-                    joint_rad: leq.joint_rad,
-                    part: part_of(model, turned),
-                    state: ls,
-                };
-                push(&mut out, e);
-                if last.0 {
-                    out.rolls_away = true;
-                } else {
-                    out.tip = Some(e);
-                }
-                return Ok(out);
-            }
-            Err(e) => return Err(OverturnError::Equilibrium(e)),
-        }
-    }
-    Ok(out)
+    follow.run(start, on_step)
 }

@@ -1,34 +1,43 @@
-//! The statics core (SPEC section 10): bodies, joints, compliant unilateral
-//! contacts with tangential conditions, the equilibrium on any ground, and
-//! overturn by continuation.
+//! The statics core (MODEL section 10): bodies, joints, unilateral tyre
+//! contacts with tangential conditions, the equilibrium on any ground, its
+//! tipping modes, and overturn by continuation.
 //!
-//! - [`model`]: a vehicle and its steering become one or two rigid
-//!   [`model::Model`] bodies, an optional revolute joint with stops, and four
-//!   tyres (each contact segment by its two ends, on the tyre's radial spring
-//!   or rigid) with their tangential condition (braked, rolling, differential).
-//! - [`equilibrium`]: the pose of every body, the joint angle and every
-//!   contact's load for an effective gravity, as the minimum of potential
-//!   energy reached from a previous equilibrium.
-//! - [`continuation`]: the tilt raised from level, the equilibrium followed,
-//!   and the events bracketed: first lift, stop reached, slide, tip, rolling
-//!   away; and the cases with no friction-free answer.
-//! - [`kinematics`]: the contact constraints linearised about an
-//!   equilibrium, their null spaces (mechanisms) and the friction-held test.
-//!
-//! Rigid contacts are stiff penalty springs ([`model::RIGID_DEFLECTION`]):
-//! the deflection under the whole weight is a millionth of the vehicle's
-//! size, so angles differ from the rigid limit by about a micro-radian.
+//! - [`config`]: the configuration (the rear body's pose, the joint angle)
+//!   and its increments; the kinematics of the bodies' points.
+//! - [`model`]: a vehicle and its steering as the core sees it: one or two
+//!   rigid bodies, an optional revolute joint with stops, and four tyres,
+//!   each a contact segment on its radial spring, with its axle's
+//!   tangential condition.
+//! - [`tyre_law`]: the tyre's radial law, `bed` or `ends`, in closed form.
+//! - [`energy`]: the potential energy and its exact derivatives.
+//! - [`constraints`]: the tangential conditions and the stops as rows on
+//!   the velocities, their reactions and the reactions' stiffness.
+//! - [`solver`]: the equilibrium, by Newton's method in the motions the
+//!   conditions allow.
+//! - [`modes`]: the tipping modes of an equilibrium and their measures.
+//! - [`continuation`]: the tilt raised from level, the events found.
+//! - [`friction`], [`placement`]: joints held by friction; setting a
+//!   vehicle down on a ground.
 
 // Small dense numerics read best indexed: the loops below run over the
 // coordinates of fixed-size vectors and matrices.
 #![allow(clippy::needless_range_loop)]
 
+pub mod config;
+pub(crate) mod constraints;
 pub mod continuation;
-pub mod equilibrium;
-pub mod kinematics;
+pub(crate) mod energy;
+pub mod friction;
 pub(crate) mod linalg;
 pub mod model;
+pub mod modes;
+pub mod placement;
+pub mod solver;
+pub mod tyre_law;
 
-pub use continuation::{overturn, Event, EventKind, Overturn, OverturnError, TiltPath};
-pub use equilibrium::{Equilibrium, EquilibriumError, Solver};
-pub use model::{ContactSpec, Model, ModelError, Wheels};
+pub use config::Config;
+pub use continuation::{overturn, Event, EventKind, Overturn, OverturnError, TiltPath, TipCause};
+pub use model::{ContactSpec, Model, ModelError, Rigidity, Wheels};
+pub use modes::{Mode, ModeMeasures, Modes};
+pub use solver::{Equilibrium, EquilibriumError, Placement, Solver, State};
+pub use tyre_law::TyreContact;

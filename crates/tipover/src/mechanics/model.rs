@@ -1,13 +1,23 @@
 //! A vehicle with its steering fixed, as the statics core sees it: bodies,
-//! the joint between them, and the tyres (SPEC section 10).
+//! the joint between them, and the tyres (MODEL section 10).
 //!
 //! Everything is in the model frame: the rear body's frame (conventional:
 //! the chassis) on level ground in the reference configuration, origin at
 //! the rear axle centre on the ground, x forward, y left, z up. The front
 //! body's points are given in that frame at joint angle zero.
+//!
+//! The reference configuration is the vehicle as its dimensions are
+//! measured: standing on level ground with its tyres loaded. Each tyre's
+//! static load is the share of the weight that springs of the tyres'
+//! stiffness at the contact centres give it (the least of the sum of
+//! load^2 / stiffness that balances the weight, and the joint's moment);
+//! its spring's free length follows, so that the reference configuration
+//! is the exact equilibrium on level ground.
 
 use glam::{DVec2, DVec3};
 
+use super::linalg::{lu_solve, Mat7, Vec7, ZERO7, ZERO77};
+use super::tyre_law::TyreContact;
 use crate::vehicle::{Body, PlacedTank, Steered, Steering, Vehicle, MAX_TANKS};
 
 /// The tangential condition of an axle's wheels on the ground.
@@ -34,8 +44,8 @@ impl Wheels {
     }
 }
 
-/// How the tyres meet the ground: tangential condition per axle and radial
-/// stiffness per tyre (`None`: rigid).
+/// How the tyres meet the ground: tangential condition and tyre law per
+/// axle, radial stiffness per tyre (`None`: rigid).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactSpec {
     /// Rear axle's wheels.
@@ -45,6 +55,9 @@ pub struct ContactSpec {
     /// Radial stiffness, N/m: rear left, rear right, front left, front right;
     /// `None` for a rigid contact.
     pub stiffness_n_m: [Option<f64>; 4],
+    /// The tyre law of the rear and the front axle's sprung tyres (rigid
+    /// ones are rigid segments: [`RIGID_LAW`]).
+    pub tyre_contact: [TyreContact; 2],
 }
 
 impl ContactSpec {
@@ -60,6 +73,7 @@ impl ContactSpec {
             rear,
             front,
             stiffness_n_m: [None; 4],
+            tyre_contact: [TyreContact::Bed; 2],
         }
     }
 
@@ -69,7 +83,13 @@ impl ContactSpec {
             rear: Wheels::Braked,
             front: Wheels::Braked,
             stiffness_n_m: [None; 4],
+            tyre_contact: [TyreContact::Bed; 2],
         }
+    }
+
+    /// True when every tyre is rigid.
+    pub fn all_rigid(&self) -> bool {
+        self.stiffness_n_m.iter().all(Option::is_none)
     }
 }
 
@@ -87,6 +107,16 @@ pub enum ModelError {
         /// The value, N/m.
         value: f64,
     },
+    /// Springs of the tyres' stiffness cannot carry the vehicle on level
+    /// ground with every tyre pressing (the stiffnesses are too uneven for
+    /// where the centre of gravity is).
+    #[error("tyre {index} would carry {load_n:.1} N on level ground: the tyre stiffnesses cannot carry this vehicle with every tyre down")]
+    StaticLoad {
+        /// Tyre (0..4).
+        index: usize,
+        /// The load springs of the given stiffness would give it, N.
+        load_n: f64,
+    },
 }
 
 /// A rigid body's mass, in the model frame.
@@ -96,10 +126,6 @@ pub struct BodyModel {
     pub mass_kg: f64,
     /// Dry centre of gravity, m.
     pub cg_m: DVec3,
-    /// Diagonal inertia about the centre of gravity, kg m^2, kept for a
-    /// later dynamic mode: a uniform box spanning the body's contacts and
-    /// twice its centre-of-gravity height.
-    pub inertia_kg_m2: DVec3,
     pub(crate) tanks: [Option<PlacedTank>; MAX_TANKS],
 }
 
@@ -113,6 +139,24 @@ impl BodyModel {
                 .flatten()
                 .map(|t| t.liquid_kg)
                 .sum::<f64>()
+    }
+
+    /// Centre of gravity with the liquid settled under `g` (model frame of
+    /// the body, the gravity in that frame), m.
+    pub(crate) fn cg_under(&self, g_body: DVec3) -> DVec3 {
+        let mut m = self.mass_kg;
+        let mut s = self.cg_m * self.mass_kg;
+        for t in self.tanks.iter().flatten() {
+            if t.liquid_kg > 0.0 {
+                m += t.liquid_kg;
+                s += t.liquid_cg_m(g_body) * t.liquid_kg;
+            }
+        }
+        if m > 0.0 {
+            s / m
+        } else {
+            self.cg_m
+        }
     }
 }
 
@@ -128,25 +172,42 @@ pub struct Revolute {
     pub stop_rad: Option<f64>,
 }
 
-/// One tyre: its contact segment's two ends on a radial spring.
+/// How stiff a rigid contact is taken to be.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rigidity {
+    /// On a plane: a deflection of [`RIGID_DEFLECTION`] of the vehicle's
+    /// size under the tyre's static load, the rigid limit within about a
+    /// micro-radian.
+    Plane,
+    /// On uneven ground, where a rigid body on four contacts has no
+    /// determinate answer: the stated stiff default, [`STIFF_DEFLECTION_M`]
+    /// under the static load.
+    Uneven,
+}
+
+/// One tyre: its contact segment on a radial spring.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TyreModel {
     /// The body carrying it (0 rear, 1 front).
     pub body: usize,
     /// The contact segment's ends, m (z = 0 in the reference configuration).
     pub ends_m: [DVec3; 2],
-    /// Unit direction of the wheel's axle (across the tyre).
+    /// Unit direction of the wheel's axle (across the tyre, from end 0 to end 1).
     pub lateral: DVec3,
     /// Unit direction of rolling (the wheel's heading).
     pub forward: DVec3,
-    /// Radial stiffness of the whole tyre, N/m (a stiff penalty when rigid).
-    pub stiffness_n_m: f64,
-    /// True for a rigid contact.
-    pub rigid: bool,
     /// Tangential condition.
     pub wheels: Wheels,
     /// 0 rear axle, 1 front axle.
     pub axle: usize,
+    /// The tyre's radial stiffness from the vehicle file, N/m; `None` when rigid.
+    pub given_stiffness_n_m: Option<f64>,
+    /// The law: the file's for a sprung tyre, [`RIGID_LAW`] for a rigid one.
+    pub law: TyreContact,
+    /// Stiffness, N/m, and static load on level ground, N, for each
+    /// [`Rigidity`] (the same for a sprung tyre).
+    pub(crate) stiffness_n_m: [f64; 2],
+    pub(crate) static_load_n: [f64; 2],
 }
 
 impl TyreModel {
@@ -154,13 +215,51 @@ impl TyreModel {
     pub fn centre_m(&self) -> DVec3 {
         (self.ends_m[0] + self.ends_m[1]) * 0.5
     }
+
+    /// Width of the contact segment, m.
+    pub fn width_m(&self) -> f64 {
+        (self.ends_m[1] - self.ends_m[0]).length()
+    }
+
+    /// True for a rigid contact.
+    pub fn rigid(&self) -> bool {
+        self.given_stiffness_n_m.is_none()
+    }
+
+    /// Radial stiffness, N/m, under `rigidity`.
+    pub fn stiffness_n_m(&self, rigidity: Rigidity) -> f64 {
+        self.stiffness_n_m[rigidity as usize]
+    }
+
+    /// Static load on level ground, N, under `rigidity`.
+    pub fn static_load_n(&self, rigidity: Rigidity) -> f64 {
+        self.static_load_n[rigidity as usize]
+    }
+
+    /// The spring's compression in the reference configuration, m.
+    pub(crate) fn preload_m(&self, rigidity: Rigidity) -> f64 {
+        self.static_load_n(rigidity) / self.stiffness_n_m(rigidity)
+    }
 }
 
-/// Deflection of a rigid contact under the vehicle's whole weight, as a
-/// fraction of the vehicle's reference length: small enough that angles are
-/// within about a micro-radian of the rigid limit, large enough that the
-/// stiffness keeps the 7 x 7 systems well conditioned in f64.
+/// A rigid contact on a plane deflects by this fraction of the vehicle's
+/// size under its static load: small enough that angles are within about
+/// a micro-radian of the rigid limit, large enough that the stiffness keeps
+/// the systems of seven unknowns well conditioned in f64 (the stiffness
+/// over the weight's own is about a million).
 pub const RIGID_DEFLECTION: f64 = 1e-6;
+
+/// A rigid contact on uneven ground deflects by this under its static
+/// load, m (MODEL section 10): a rigid body on four contacts of uneven
+/// ground is not determinate, so rigid tyres are given this stated stiff
+/// spring there.
+pub const STIFF_DEFLECTION_M: f64 = 1e-3;
+
+/// The law of a rigid contact: two point springs at the segment's ends. A
+/// rigid segment bears on whichever end touches; the bed converges to it
+/// only as the cube root of its deflection (a bed deflecting 1 mm tips a
+/// few degrees before the segment's edge), the ends linearly.
+pub const RIGID_LAW: TyreContact = TyreContact::Ends;
 
 /// The vehicle for the statics core.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,13 +269,10 @@ pub struct Model {
     pub(crate) tyres: [TyreModel; 4],
     /// The vehicle's longitudinal axis (rear to front axle centre).
     pub(crate) longitudinal: DVec3,
-    /// A length of the vehicle's size (its longer footprint side), m: scales
-    /// rotations against translations in the solver.
+    /// A length of the vehicle's size (its longer footprint side), m:
+    /// scales rotations against translations in the solver.
     pub(crate) length_m: f64,
     pub(crate) mass_kg: f64,
-    /// Spring preload per tyre end, m: the compression at the loaded
-    /// reference geometry (zero until [`Model::preloaded`]).
-    pub(crate) preload_m: [[f64; 2]; 4],
 }
 
 fn v3(p: DVec2, z: f64) -> DVec3 {
@@ -193,6 +289,85 @@ fn place_tank(t: &crate::vehicle::TankSpec, origin: DVec2, x: DVec2) -> PlacedTa
         shape: t.shape,
         fill_fraction: t.fill_fraction,
         liquid_kg: t.liquid_kg(),
+    }
+}
+
+/// The bodies and the joint of `vehicle` with `steering`, in the model
+/// frame, and which body the front tyres are on.
+fn bodies_of(vehicle: &Vehicle, steering: Steering) -> ([BodyModel; 2], Option<Revolute>, usize) {
+    let blank = BodyModel {
+        mass_kg: 0.0,
+        cg_m: DVec3::ZERO,
+        tanks: [None; MAX_TANKS],
+    };
+    let mut bodies = [blank; 2];
+    match vehicle {
+        Vehicle::Conventional(c) => {
+            let s = c.spec();
+            bodies[0].mass_kg = s.mass_kg;
+            bodies[0].cg_m = DVec3::new(s.cg.forward_m, s.cg.left_m, s.cg.height_m);
+            for (n, t) in c.tanks.iter().flatten().enumerate() {
+                bodies[0].tanks[n] = Some(place_tank(t, DVec2::ZERO, DVec2::X));
+            }
+            let Some(p) = s.front_axle.pivot else {
+                return (bodies, None, 0);
+            };
+            // The axle itself is taken as massless.
+            let point = DVec3::new(s.wheelbase_m, 0.0, p.height_m);
+            bodies[1].cg_m = point;
+            let joint = Revolute {
+                point_m: point,
+                axis: DVec3::X,
+                stop_rad: p.stop_rad,
+            };
+            (bodies, Some(joint), 1)
+        }
+        Vehicle::Articulated(a) => {
+            let s = a.spec();
+            let turn = match steering {
+                Steering::Articulation { angle_rad } => crate::geometry::math::unit(angle_rad),
+                Steering::Wheels(_) => DVec2::X,
+            };
+            let joint_xy = DVec2::new(s.rear.joint_to_axle_m, 0.0);
+            let front_origin = joint_xy + turn * s.front.joint_to_axle_m;
+            let fy = crate::geometry::math::perp(turn);
+            let cg_f = front_origin + turn * s.front.cg.forward_m + fy * s.front.cg.left_m;
+            bodies[0].mass_kg = s.rear.mass_kg;
+            bodies[0].cg_m = DVec3::new(s.rear.cg.forward_m, s.rear.cg.left_m, s.rear.cg.height_m);
+            let mut front = BodyModel {
+                mass_kg: s.front.mass_kg,
+                cg_m: v3(cg_f, s.front.cg.height_m),
+                ..blank
+            };
+            let (mut nr, mut nf) = (0, 0);
+            for t in a.tanks.iter().flatten() {
+                if t.body == Body::Front {
+                    front.tanks[nf] = Some(place_tank(t, front_origin, turn));
+                    nf += 1;
+                } else {
+                    bodies[0].tanks[nr] = Some(place_tank(t, DVec2::ZERO, DVec2::X));
+                    nr += 1;
+                }
+            }
+            if let Some(rj) = s.roll_joint {
+                bodies[1] = front;
+                let joint = Revolute {
+                    point_m: v3(joint_xy, rj.height_m),
+                    axis: DVec3::X,
+                    stop_rad: rj.stop_rad,
+                };
+                return (bodies, Some(joint), 1);
+            }
+            // Halves locked together: one body.
+            let m = bodies[0].mass_kg + front.mass_kg;
+            bodies[0].cg_m = (bodies[0].cg_m * bodies[0].mass_kg + front.cg_m * front.mass_kg) / m;
+            bodies[0].mass_kg = m;
+            for t in front.tanks.iter().flatten() {
+                bodies[0].tanks[nr] = Some(*t);
+                nr += 1;
+            }
+            (bodies, None, 0)
+        }
     }
 }
 
@@ -215,90 +390,7 @@ impl Model {
             origin: DVec2::ZERO,
             x: DVec2::X,
         });
-        let no_tanks = [None; MAX_TANKS];
-        let blank = BodyModel {
-            mass_kg: 0.0,
-            cg_m: DVec3::ZERO,
-            inertia_kg_m2: DVec3::ZERO,
-            tanks: no_tanks,
-        };
-        let mut bodies = [blank; 2];
-        let mut joint = None;
-        // Which body each tyre is on.
-        let mut front_body = 0;
-        match vehicle {
-            Vehicle::Conventional(c) => {
-                let s = c.spec();
-                bodies[0].mass_kg = s.mass_kg;
-                bodies[0].cg_m = DVec3::new(s.cg.forward_m, s.cg.left_m, s.cg.height_m);
-                for (n, t) in c.tanks.iter().flatten().enumerate() {
-                    bodies[0].tanks[n] = Some(place_tank(t, DVec2::ZERO, DVec2::X));
-                }
-                if let Some(p) = s.front_axle.pivot {
-                    joint = Some(Revolute {
-                        point_m: DVec3::new(s.wheelbase_m, 0.0, p.height_m),
-                        axis: DVec3::X,
-                        stop_rad: p.stop_rad,
-                    });
-                    // The axle itself is taken as massless.
-                    bodies[1].cg_m = DVec3::new(s.wheelbase_m, 0.0, p.height_m);
-                    front_body = 1;
-                }
-            }
-            Vehicle::Articulated(a) => {
-                let s = a.spec();
-                let turn = match steering {
-                    Steering::Articulation { angle_rad } => crate::geometry::math::unit(angle_rad),
-                    Steering::Wheels(_) => DVec2::X,
-                };
-                let joint_xy = DVec2::new(s.rear.joint_to_axle_m, 0.0);
-                let fx = DVec2::new(turn.x, turn.y);
-                let front_origin = joint_xy + fx * s.front.joint_to_axle_m;
-                let fy = crate::geometry::math::perp(fx);
-                let cg_f = front_origin + fx * s.front.cg.forward_m + fy * s.front.cg.left_m;
-                bodies[0].mass_kg = s.rear.mass_kg;
-                bodies[0].cg_m =
-                    DVec3::new(s.rear.cg.forward_m, s.rear.cg.left_m, s.rear.cg.height_m);
-                let front = BodyModel {
-                    mass_kg: s.front.mass_kg,
-                    cg_m: v3(cg_f, s.front.cg.height_m),
-                    ..blank
-                };
-                let (mut nr, mut nf) = (0, 0);
-                let mut front_tanks = no_tanks;
-                for t in a.tanks.iter().flatten() {
-                    if t.body == Body::Front {
-                        front_tanks[nf] = Some(place_tank(t, front_origin, fx));
-                        nf += 1;
-                    } else {
-                        bodies[0].tanks[nr] = Some(place_tank(t, DVec2::ZERO, DVec2::X));
-                        nr += 1;
-                    }
-                }
-                if let Some(rj) = s.roll_joint {
-                    joint = Some(Revolute {
-                        point_m: v3(joint_xy, rj.height_m),
-                        axis: DVec3::X,
-                        stop_rad: rj.stop_rad,
-                    });
-                    bodies[1] = BodyModel {
-                        tanks: front_tanks,
-                        ..front
-                    };
-                    front_body = 1;
-                } else {
-                    // Halves locked together: one body.
-                    let m = bodies[0].mass_kg + front.mass_kg;
-                    bodies[0].cg_m =
-                        (bodies[0].cg_m * bodies[0].mass_kg + front.cg_m * front.mass_kg) / m;
-                    bodies[0].mass_kg = m;
-                    for t in front_tanks.iter().flatten() {
-                        bodies[0].tanks[nr] = Some(*t);
-                        nr += 1;
-                    }
-                }
-            }
-        }
+        let (bodies, joint, front_body) = bodies_of(vehicle, steering);
         let mass_kg = bodies[0].total_mass_kg() + bodies[1].total_mass_kg();
         let lo = stance
             .contacts
@@ -312,69 +404,139 @@ impl Model {
             .fold(DVec2::NEG_INFINITY, DVec2::max);
         let size = hi - lo;
         let length_m = size.x.max(size.y);
-        let g = crate::STANDARD_GRAVITY_M_S2;
-        let rigid_k = mass_kg * g / (RIGID_DEFLECTION * length_m);
         let tyres = core::array::from_fn(|i| {
             let seg = stance.contacts[i];
-            let lateral2 = (seg.a - seg.b).normalize();
-            let lateral = v3(lateral2, 0.0);
-            let forward = DVec3::new(lateral2.y, -lateral2.x, 0.0);
-            let k = contacts.stiffness_n_m[i];
+            let lateral2 = (seg.b - seg.a).normalize();
+            // The wheel's heading: across the segment, forward.
+            let ahead = DVec2::new(-lateral2.y, lateral2.x);
+            let forward2 = if ahead.x >= 0.0 { ahead } else { -ahead };
+            let axle = i / 2;
+            let given = contacts.stiffness_n_m[i];
             TyreModel {
                 body: if i >= 2 { front_body } else { 0 },
                 ends_m: [v3(seg.a, 0.0), v3(seg.b, 0.0)],
-                lateral,
-                forward,
-                stiffness_n_m: k.unwrap_or(rigid_k),
-                rigid: k.is_none(),
-                wheels: if i >= 2 {
+                lateral: v3(lateral2, 0.0),
+                forward: v3(forward2, 0.0),
+                wheels: if axle == 1 {
                     contacts.front
                 } else {
                     contacts.rear
                 },
-                axle: i / 2,
+                axle,
+                given_stiffness_n_m: given,
+                law: if given.is_some() {
+                    contacts.tyre_contact[axle]
+                } else {
+                    RIGID_LAW
+                },
+                stiffness_n_m: [0.0; 2],
+                static_load_n: [0.0; 2],
             }
         });
-        for b in bodies.iter_mut() {
-            let half = DVec3::new(size.x, size.y, 2.0 * b.cg_m.z.max(0.0)) * 0.5;
-            let m = b.total_mass_kg();
-            b.inertia_kg_m2 = DVec3::new(
-                m * (half.y * half.y + half.z * half.z) / 3.0,
-                m * (half.x * half.x + half.z * half.z) / 3.0,
-                m * (half.x * half.x + half.y * half.y) / 3.0,
-            );
-        }
-        let l = stance.longitudinal;
-        let model = Self {
+        let mut model = Self {
             bodies,
             joint,
             tyres,
-            longitudinal: v3(l, 0.0),
+            longitudinal: v3(stance.longitudinal, 0.0),
             length_m,
             mass_kg,
-            preload_m: [[0.0; 2]; 4],
         };
-        Ok(model.preloaded())
+        model.set_stiffness()?;
+        Ok(model)
     }
 
-    /// With tyre springs, set each spring's preload so that the reference
-    /// geometry (the loaded vehicle on level ground, as its dimensions are
-    /// measured) is the level equilibrium: solve on level ground without
-    /// preload and take the compressions found.
-    fn preloaded(mut self) -> Self {
-        if self.tyres.iter().all(|t| t.rigid) {
-            return self;
-        }
-        let level = DVec3::new(0.0, 0.0, -crate::STANDARD_GRAVITY_M_S2);
-        let solver = crate::mechanics::Solver::new(&self, &crate::ground::Flat);
-        if let Ok(eq) = solver.settle(level) {
-            for (i, t) in self.tyres.iter().enumerate() {
-                if !t.rigid {
-                    self.preload_m[i] = eq.compression_m[i];
-                }
+    /// Each tyre's stiffness and static load under both rigidities.
+    fn set_stiffness(&mut self) -> Result<(), ModelError> {
+        let w = self.mass_kg * crate::STANDARD_GRAVITY_M_S2;
+        for rigidity in [Rigidity::Plane, Rigidity::Uneven] {
+            // Rigid tyres are equal stiff springs: their static loads
+            // follow from the shares of equal springs, their stiffness from
+            // the deflection asked for under that load.
+            let trial: [f64; 4] = core::array::from_fn(|i| {
+                self.tyres[i].given_stiffness_n_m.unwrap_or(w / 4.0 / self.deflection_m(rigidity))
+            });
+            let loads = self.static_loads(&trial)?;
+            let d = self.deflection_m(rigidity);
+            for (i, t) in self.tyres.iter_mut().enumerate() {
+                t.static_load_n[rigidity as usize] = loads[i];
+                t.stiffness_n_m[rigidity as usize] = match t.given_stiffness_n_m {
+                    Some(k) => k,
+                    None => loads[i] / d,
+                };
             }
         }
-        self
+        Ok(())
+    }
+
+    /// A rigid tyre's deflection under its static load, m.
+    fn deflection_m(&self, rigidity: Rigidity) -> f64 {
+        match rigidity {
+            Rigidity::Plane => RIGID_DEFLECTION * self.length_m,
+            Rigidity::Uneven => STIFF_DEFLECTION_M,
+        }
+    }
+
+    /// The static loads on level ground of springs `k` at the contact
+    /// centres: the least sum of load^2 / k that balances the weight (its
+    /// force and moments about x and y) and, with a joint, the moment
+    /// about the joint's axis of the front body's weight.
+    fn static_loads(&self, k: &[f64; 4]) -> Result<[f64; 4], ModelError> {
+        let g = crate::STANDARD_GRAVITY_M_S2;
+        let down = DVec3::new(0.0, 0.0, -g);
+        let mut rows: [[f64; 4]; 4] = [[0.0; 4]; 4];
+        let mut rhs = [0.0; 4];
+        let mut nr = 3;
+        let mut weight_moment = DVec3::ZERO;
+        let mut w = 0.0;
+        for b in self.bodies() {
+            let m = b.total_mass_kg();
+            w += m * g;
+            weight_moment += b.cg_under(down) * (m * g);
+        }
+        for (i, t) in self.tyres.iter().enumerate() {
+            let c = t.centre_m();
+            rows[0][i] = 1.0;
+            rows[1][i] = c.y;
+            rows[2][i] = c.x;
+        }
+        rhs[0] = w;
+        rhs[1] = weight_moment.y;
+        rhs[2] = weight_moment.x;
+        if let Some(j) = &self.joint {
+            // Moment about the joint's axis of body 1's upward tyre loads
+            // and downward weight: z . (a x (p - j)).
+            let arm = |p: DVec3| DVec3::Z.dot(j.axis.cross(p - j.point_m));
+            for (i, t) in self.tyres.iter().enumerate() {
+                if t.body == 1 {
+                    rows[3][i] = arm(t.centre_m());
+                }
+            }
+            let b = &self.bodies[1];
+            rhs[3] = arm(b.cg_under(down)) * b.total_mass_kg() * g;
+            nr = 4;
+        }
+        // loads = diag(k) A^T mu with (A diag(k) A^T) mu = rhs.
+        let mut m: Mat7 = ZERO77;
+        let mut r: Vec7 = ZERO7;
+        for a in 0..nr {
+            for b in 0..nr {
+                m[a][b] = (0..4).map(|i| rows[a][i] * k[i] * rows[b][i]).sum();
+            }
+            r[a] = rhs[a];
+        }
+        let mu = lu_solve(&m, &r, nr).ok_or(ModelError::StaticLoad {
+            index: 0,
+            load_n: f64::NAN,
+        })?;
+        let loads: [f64; 4] = core::array::from_fn(|i| {
+            k[i] * (0..nr).map(|a| rows[a][i] * mu[a]).sum::<f64>()
+        });
+        for (index, &load_n) in loads.iter().enumerate() {
+            if !(load_n > 1e-6 * w) {
+                return Err(ModelError::StaticLoad { index, load_n });
+            }
+        }
+        Ok(loads)
     }
 
     /// Total mass with liquid, kg.
@@ -402,6 +564,16 @@ impl Model {
         &self.tyres
     }
 
+    /// A length of the vehicle's size, m.
+    pub fn length_m(&self) -> f64 {
+        self.length_m
+    }
+
+    /// The vehicle's longitudinal axis in the ground's plane (unit).
+    pub fn longitudinal2(&self) -> DVec2 {
+        self.longitudinal.truncate()
+    }
+
     /// Number of generalised coordinates: 6, or 7 with a joint.
     pub(crate) fn dof(&self) -> usize {
         if self.joint.is_some() {
@@ -412,9 +584,14 @@ impl Model {
     }
 
     /// True for a single rigid body on rigid contacts without liquid: the
-    /// case whose tipping has the closed forms of SPEC sections 5-6.
+    /// case whose tipping has the closed forms of MODEL sections 5-6.
     pub fn is_rigid_body(&self) -> bool {
-        self.joint.is_none() && self.tyres.iter().all(|t| t.rigid) && !self.has_liquid()
+        self.joint.is_none() && self.tyres.iter().all(|t| t.rigid()) && !self.has_liquid()
+    }
+
+    /// True when some tyre is rigid.
+    pub fn has_rigid_tyres(&self) -> bool {
+        self.tyres.iter().any(|t| t.rigid())
     }
 
     /// True when a tank carries liquid.

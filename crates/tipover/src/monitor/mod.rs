@@ -87,7 +87,7 @@ pub use warning::{Cause, Level, WarningConfig, UNKNOWN_LEVEL};
 use glam::DVec3;
 
 use crate::geometry::math::{cos, sin, sqrt, tan};
-use crate::measures::stability::{EdgeSide, Stability, StabilityError, Support};
+use crate::support::stability::{EdgeSide, Stability, StabilityError, Support};
 use crate::vehicle::stance::Pose;
 use crate::vehicle::{KinematicsError, Steering, Vehicle};
 use crate::STANDARD_GRAVITY_M_S2;
@@ -682,7 +682,7 @@ impl Monitor {
     fn evaluate_support(
         &self,
         g: DVec3,
-    ) -> Result<crate::measures::stability::Stability, StabilityError> {
+    ) -> Result<crate::support::stability::Stability, StabilityError> {
         match &self.core {
             Some(e) => e.evaluate(g),
             None => self.support.evaluate(g),

@@ -14,7 +14,7 @@ use glam::{DQuat, DVec3, EulerRot};
 
 use super::attitude::Tilt;
 use super::{IndexReading, Sample, SensorMounting};
-use crate::measures::stability::{StabilityError, Support};
+use crate::support::stability::{StabilityError, Support};
 use crate::scenarios::circle::{CircleError, CircleSetup};
 use crate::vehicle::stance::Pose;
 use crate::vehicle::{KinematicsError, Steering, Vehicle};

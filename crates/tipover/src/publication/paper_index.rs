@@ -10,7 +10,7 @@
 //! tipping line.
 //!
 //! It is kept to reproduce the publication. It has artefacts that the
-//! physical index ([`crate::measures::stability`]) does not: below 100 on level ground,
+//! physical index ([`crate::support::stability`]) does not: below 100 on level ground,
 //! a kink where the chosen side flips near a 2 degree slope, and an asymmetry
 //! between the two sides of the circle that comes from the construction line.
 

@@ -12,7 +12,7 @@
 //! axes (its one sincos). A point is then a few multiplications per edge.
 //!
 //! The numbers are those of the per-point path ([`CircleSetup::evaluate_moving`],
-//! [`crate::measures::stability::Support::evaluate`], [`crate::measures::overturn::support_overturn`])
+//! [`crate::support::stability::Support::evaluate`], [`crate::support::overturn::support_overturn`])
 //! bit for bit: every value is computed by the same operations in the same
 //! order; what is shared between points is a value that the per-point path
 //! computes again, unchanged, at each one (the plane's gravity, h / -g_z, the
@@ -29,8 +29,8 @@ use glam::{DVec2, DVec3};
 use crate::geometry::math::atan2;
 use crate::geometry::support_polygon::MAX_VERTICES;
 use crate::ground::GroundPlane;
-use crate::measures::overturn::{support_overturn, Overturn};
-use crate::measures::stability::{margin_vectors, EdgeSide, StabilityError, Support};
+use crate::support::overturn::{support_overturn, Overturn};
+use crate::support::stability::{margin_vectors, EdgeSide, StabilityError, Support};
 use crate::scenarios::circle::{CircleError, CircleSetup, Motion};
 use crate::vehicle::KinematicsError;
 
@@ -357,7 +357,7 @@ fn least_with_margin(class: &EdgeClass, p: DVec2, g: DVec3, h: f64) -> (f64, Edg
         }
         let gw = g.truncate().dot(e.inward);
         let m = margin_vectors(e.d0_m, h, gw, g.z);
-        let k = crate::measures::stability::pseudo_angle(m.0, m.1);
+        let k = crate::support::stability::pseudo_angle(m.0, m.1);
         if k < key {
             key = k;
             margin = m;
@@ -374,7 +374,7 @@ pub struct OverturnBatch {
 }
 
 impl OverturnBatch {
-    /// The support of a rigid `stance` (see [`crate::measures::overturn::static_overturn`]).
+    /// The support of a rigid `stance` (see [`crate::support::overturn::static_overturn`]).
     pub fn new(stance: &crate::vehicle::stance::Stance) -> Result<Self, BatchError> {
         Ok(Self {
             support: Support::new(stance)?,
@@ -382,7 +382,7 @@ impl OverturnBatch {
     }
 
     /// The overturn at `heading_from_uphill_rad` (as
-    /// [`crate::measures::overturn::static_overturn`]).
+    /// [`crate::support::overturn::static_overturn`]).
     #[inline]
     pub fn at(&self, heading_from_uphill_rad: f64) -> Result<Overturn, StabilityError> {
         support_overturn(&self.support, heading_from_uphill_rad)

@@ -10,10 +10,10 @@ use crate::geometry::math::{cos, sin};
 use crate::ground::{GroundError, GroundPlane};
 use glam::DVec3;
 
-use crate::measures::energy::EnergyMargin;
+use crate::support::energy::EnergyMargin;
 use crate::measures::evaluator::{Evaluator, EvaluatorError};
 use crate::measures::loads::{LoadError, WheelLoads};
-use crate::measures::stability::{Stability, StabilityError, Support};
+use crate::support::stability::{Stability, StabilityError, Support};
 use crate::mechanics::ContactSpec;
 use crate::vehicle::stance::{Frame2, Pose, Stance};
 use crate::vehicle::{KinematicsError, Steered, Steering, Vehicle};
@@ -172,7 +172,7 @@ impl CircleSetup {
 
     /// Physical-mode stability, standing still (quasi-static), at angular
     /// position `phi_rad` on slope `slope_rad`, computed in the body frame;
-    /// for a rigid vehicle the same as [`crate::measures::stability::evaluate`] of
+    /// for a rigid vehicle the same as [`crate::support::stability::evaluate`] of
     /// [`Self::stance_at`] under the plane's gravity.
     pub fn evaluate(&self, slope_rad: f64, phi_rad: f64) -> Result<Stability, CircleError> {
         self.evaluate_moving(slope_rad, phi_rad, Motion::STILL)
@@ -268,7 +268,7 @@ impl CircleSetup {
         Ok(self.evaluator.wheel_loads(g))
     }
 
-    /// Energy stability margin at a point of the circle (see [`crate::measures::energy`]).
+    /// Energy stability margin at a point of the circle (see [`crate::support::energy`]).
     pub fn energy_margin(
         &self,
         slope_rad: f64,

@@ -1,6 +1,6 @@
 //! The stability map on the statics core: for a heading, the plane tilted
 //! from level under the vehicle standing straight, the equilibrium
-//! followed, and the events and the overturn found (SPEC section 10).
+//! followed, and the events and the overturn found (MODEL section 10).
 //!
 //! Heading is measured from uphill to the vehicle's longitudinal axis,
 //! anticlockwise seen from above: 0 nose uphill, 90 degrees left side
@@ -8,16 +8,15 @@
 //!
 //! For a single rigid body on rigid contacts the tip is where the
 //! projection of the centre of gravity reaches an edge of the support
-//! polygon, in closed form ([`crate::measures::overturn::static_overturn`]); the
+//! polygon, in closed form ([`crate::support::overturn::static_overturn`]); the
 //! continuation finds it too, and the closed form is what is reported.
 
 use glam::{DVec2, DVec3};
 
 use crate::ground::Ground;
-use crate::measures::stability::EdgeSide;
-use crate::mechanics::continuation::RollPart;
-use crate::mechanics::continuation::{overturn, EventKind, Overturn, OverturnError};
-use crate::mechanics::{ContactSpec, Equilibrium, Model, ModelError, Solver};
+use crate::mechanics::continuation::{overturn, Overturn, OverturnError};
+use crate::mechanics::{ContactSpec, Equilibrium, Model, ModelError, Modes, Solver};
+use crate::support::stability::{EdgeSide, RollPart};
 use crate::vehicle::Vehicle;
 
 /// One heading of the map: the events of the rising tilt and, for a tip,
@@ -81,74 +80,43 @@ pub fn tilt_on<G: Ground + ?Sized>(
     let l = model.longitudinal.truncate();
     let path = tilted_gravity(l, heading_from_uphill_rad);
     let mut result = overturn(&model, ground, &path, friction, on_step)?;
-    let Some(mut loss) = result.loss() else {
+    let Some(mut loss) = result.tip else {
         return Ok(TiltResult {
             overturn: result,
             tip_side: None,
             tip_part: RollPart::Whole,
         });
     };
-    // Tip or roll away: the continuation calls a loss of equilibrium that
-    // lifts or turns the vehicle a tip; one that carries it off on its
-    // wheels is a tip all the same where a tipping mode of the support in
-    // force has run out of margin (the tyres lift as it rolls), and rolling
-    // away otherwise.
+    // The side: the weakest mode of the support in force just before.
     let solver = Solver::new(&model, ground);
     let mut s = loss.state;
-    let g = path((loss.angle_rad - crate::mechanics::continuation::TIP_BRACKET_RAD).max(0.0));
-    let weakest = solver.solve(&mut s, g).ok().and_then(|eq| {
-        let m = crate::measures::modes::modes(&model, &eq, g);
-        [
-            m.roll.map(|r| (m.roll_margin_rad, r)),
-            m.pitch.map(|p| (m.pitch_margin_rad, p)),
-        ]
-        .into_iter()
-        .flatten()
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-    });
-    let tips =
-        loss.kind == EventKind::Tip || weakest.is_none_or(|(margin, _)| margin < LOSS_MARGIN_RAD);
-    loss.kind = if tips {
-        EventKind::Tip
-    } else {
-        EventKind::RollsAway
-    };
-    let (mut tip_side, tip_part) = match (tips, weakest) {
-        (true, Some((_, mode))) => (Some(mode.side), mode.part),
-        _ => (None, loss.part),
-    };
-    if tips && model.is_rigid_body() && ground.is_flat() {
+    let g = path(loss.angle_rad);
+    let mut tip_side = solver
+        .solve(&mut s, g)
+        .ok()
+        .and_then(|eq| Modes::new(&model, &eq, g).measures().weakest())
+        .map(|m| m.side);
+    let flat = ground
+        .plane()
+        .is_some_and(|p| p.gradient == glam::DVec2::ZERO);
+    if model.is_rigid_body() && flat {
         // The closed form of a rigid body on rigid contacts, which the
-        // continuation brackets (a test holds them together).
-        if let Ok(exact) = crate::measures::overturn::static_overturn(
+        // continuation finds too (a test holds them together).
+        if let Ok(exact) = crate::support::overturn::static_overturn(
             &vehicle.stance_straight(),
             heading_from_uphill_rad,
         ) {
-            if (exact.angle_rad - loss.angle_rad).abs() < CLOSED_FORM_AGREEMENT_RAD {
-                loss.angle_rad = exact.angle_rad;
-                tip_side = Some(exact.edge);
-            }
+            loss.angle_rad = exact.angle_rad;
+            tip_side = Some(exact.edge);
         }
     }
     result.set_loss(loss);
     Ok(TiltResult {
         overturn: result,
         tip_side,
-        tip_part,
+        tip_part: loss.part,
     })
 }
-
-/// An equilibrium lost while the weakest tipping mode still has this much
-/// margin was lost by rolling away (rad, 0.05 degree; a tip brackets it to
-/// 1e-3 degree).
-const LOSS_MARGIN_RAD: f64 = 0.05 * core::f64::consts::PI / 180.0;
-
-/// Where the continuation's tip of a rigid body lies this close to the
-/// closed form, the closed form is reported (rad, 0.1 degree: the penalty
-/// contacts bring about 1e-3 degree, and near a polygon corner the
-/// continuation holds on up to 0.06 degree past the edge; a farther tip is
-/// another mechanism and is kept).
-const CLOSED_FORM_AGREEMENT_RAD: f64 = 0.1 * core::f64::consts::PI / 180.0;
 
 /// [`tilt_on`] on a flat plane: one heading of the stability map.
 pub fn tilt(

@@ -2,7 +2,7 @@
 //! bit (compared on the bits of each f64, so -0.0 and 0.0 differ too).
 
 use proptest::prelude::*;
-use tipover::measures::overturn::static_overturn;
+use tipover::support::overturn::static_overturn;
 use tipover::scenarios::batch::{BatchError, CircleBatch, OverturnBatch, PhiAxes, SlopeGravity};
 use tipover::scenarios::circle::{CircleSetup, Motion};
 

@@ -4,8 +4,8 @@ use std::f64::consts::FRAC_PI_2;
 
 use proptest::prelude::*;
 use tipover::ground::GroundPlane;
-use tipover::measures::overturn::{map_minima, static_overturn};
-use tipover::measures::stability::{evaluate, EdgeSide};
+use tipover::support::overturn::{map_minima, static_overturn};
+use tipover::support::stability::{evaluate, EdgeSide};
 use tipover::vehicle::{ArticulatedSpec, ConventionalSpec, Vehicle};
 
 use crate::common::{articulated_spec, conventional_spec};
@@ -60,7 +60,7 @@ fn check_side_slope(v: &Vehicle, a: f64, h: f64, slope: f64) -> Result<(), TestC
     // Energy: the centre of gravity, at rho = sqrt(a^2 + h^2) from the edge,
     // must turn through the tilt margin to stand above it.
     let rho = a.hypot(h);
-    let e = tipover::measures::stability::Support::new(&stance)
+    let e = tipover::support::stability::Support::new(&stance)
         .unwrap()
         .energy_margin(plane.gravity_m_s2())
         .unwrap();

@@ -10,7 +10,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use glam::{DVec2, DVec3};
 use tipover::ground::{Flat, HeightField};
-use tipover::measures::overturn::static_overturn;
+use tipover::support::overturn::static_overturn;
 use tipover::mechanics::continuation::overturn;
 use tipover::mechanics::{ContactSpec, EventKind, Model, OverturnError, Solver, Wheels};
 use tipover::scenarios::tilt::{tilt, tilted_gravity, TiltError};

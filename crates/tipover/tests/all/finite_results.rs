@@ -13,8 +13,8 @@ use glam::DVec3;
 use proptest::prelude::*;
 use tipover::file::parse_vehicle;
 use tipover::ground::GroundPlane;
-use tipover::measures::overturn::{map_minima, static_overturn, Overturn};
-use tipover::measures::stability::{evaluate, Stability};
+use tipover::support::overturn::{map_minima, static_overturn, Overturn};
+use tipover::support::stability::{evaluate, Stability};
 use tipover::publication::paper_index::PaperSetup;
 use tipover::scenarios::circle::{CircleSetup, Motion};
 use tipover::vehicle::{

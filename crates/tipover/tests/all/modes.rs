@@ -18,7 +18,7 @@ use core::f64::consts::{FRAC_1_SQRT_2, TAU};
 use glam::{DMat3, DVec2, DVec3};
 use tipover::ground::HeightField;
 use tipover::measures::evaluator::Evaluator;
-use tipover::measures::modes::modes;
+use tipover::mechanics::modes::Modes;
 use tipover::mechanics::equilibrium::State;
 use tipover::mechanics::{ContactSpec, Equilibrium, Model, Solver};
 use tipover::scenarios::tilt::tilted_gravity;

@@ -6,7 +6,7 @@ use std::f64::consts::FRAC_PI_2;
 use glam::DVec3;
 use tipover::ground::GroundPlane;
 use tipover::measures::evaluator::Evaluator;
-use tipover::measures::stability::evaluate;
+use tipover::support::stability::evaluate;
 use tipover::mechanics::ContactSpec;
 use tipover::vehicle::{AddedMass, Body, CgSpec, TankShape, TankSpec, Vehicle};
 

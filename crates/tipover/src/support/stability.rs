@@ -5,8 +5,30 @@ use glam::{DVec2, DVec3};
 
 use crate::geometry::math::{atan2, cross};
 use crate::geometry::support_polygon::{Edge, PolygonError, SupportPolygon, MAX_VERTICES};
-use crate::mechanics::continuation::RollPart;
 use crate::vehicle::stance::Stance;
+
+/// Which part of the vehicle an index refers to (MODEL section 9: with a
+/// roll joint each part tips about its own axes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RollPart {
+    /// The whole vehicle.
+    Whole,
+    /// The part on the rear wheels (an articulated tractor's rear half).
+    Rear,
+    /// The part on the front wheels (an articulated tractor's front half).
+    Front,
+}
+
+impl RollPart {
+    /// Lower-case name, for tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            RollPart::Whole => "whole",
+            RollPart::Rear => "rear-half",
+            RollPart::Front => "front-half",
+        }
+    }
+}
 
 /// Which side of the vehicle a support-polygon edge is on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

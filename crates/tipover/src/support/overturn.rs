@@ -14,7 +14,7 @@
 use glam::DVec2;
 
 use crate::geometry::math::{atan, atan2, perp, unit, wrap_tau};
-use crate::measures::stability::{EdgeSide, GroundEdges, StabilityError, Support};
+use crate::support::stability::{EdgeSide, GroundEdges, StabilityError, Support};
 use crate::vehicle::stance::Stance;
 
 /// Where and how a vehicle tips over.

@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 
-use crate::measures::stability::{StabilityError, Support};
+use crate::support::stability::{StabilityError, Support};
 
 /// Energy stability margin, m: the smallest rise over each class of axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
