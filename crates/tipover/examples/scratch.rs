@@ -30,7 +30,7 @@ fn main() {
         println!("  {:6.2} loads {:?} ", s.tilt_rad.to_degrees(), s.loads_n.map(|x| (x * 10.0).round() / 10.0));
     }
     let p = load("examples/conventional-pivot.toml");
-    for h in [0.0f64, 90.0, 150.0, 180.0] {
+    for h in [0.0f64, 90.0, 120.0, 135.0, 150.0, 165.0, 180.0, 240.0, 270.0, 300.0] {
         let t0 = std::time::Instant::now();
         let r = tilt(&p.vehicle, &p.contacts, h.to_radians(), None);
         match r {

@@ -163,7 +163,28 @@ pub(crate) fn shifted_cholesky_solve(a: &Mat7, b: &Vec7, n: usize) -> (Vec7, f64
 /// cyclic Jacobi rotations, smallest first. Used for the stability of an
 /// equilibrium, not for its steps.
 pub(crate) fn eigenvalues_sym(a: &Mat7, n: usize) -> Vec7 {
+    eigen_sym(a, n).0
+}
+
+/// The smallest eigenvalue of the symmetric `a` over the first `n`
+/// coordinates and its unit eigenvector (cyclic Jacobi rotations): the
+/// direction of most negative curvature at a saddle.
+pub(crate) fn smallest_eigen(a: &Mat7, n: usize) -> (f64, Vec7) {
+    let (vals, vecs) = eigen_sym(a, n);
+    let k = (0..n)
+        .min_by(|&i, &j| vals[i].total_cmp(&vals[j]))
+        .unwrap_or(0);
+    (vals[k], vecs[k])
+}
+
+/// Eigenvalues, ascending, with their unit eigenvectors (as rows) in the
+/// same order.
+fn eigen_sym(a: &Mat7, n: usize) -> (Vec7, [Vec7; N]) {
     let mut m = *a;
+    let mut v = ZERO77;
+    for (i, row) in v.iter_mut().enumerate().take(n) {
+        row[i] = 1.0;
+    }
     for _sweep in 0..40 {
         let mut off = 0.0;
         let mut scale = 0.0;
@@ -199,15 +220,28 @@ pub(crate) fn eigenvalues_sym(a: &Mat7, n: usize) -> Vec7 {
                     m[p][k] = c * mpk - s * mqk;
                     m[q][k] = s * mpk + c * mqk;
                 }
+                for row in v.iter_mut().take(n) {
+                    let (vp, vq) = (row[p], row[q]);
+                    row[p] = c * vp - s * vq;
+                    row[q] = s * vp + c * vq;
+                }
             }
         }
     }
-    let mut v = [f64::INFINITY; N];
-    for i in 0..n {
-        v[i] = m[i][i];
+    let mut order = [0usize; N];
+    for (i, o) in order.iter_mut().enumerate() {
+        *o = i;
     }
-    v[..n].sort_unstable_by(f64::total_cmp);
-    v
+    order[..n].sort_unstable_by(|&i, &j| m[i][i].total_cmp(&m[j][j]));
+    let mut vals = [f64::INFINITY; N];
+    let mut vecs = [ZERO7; N];
+    for (k, &i) in order[..n].iter().enumerate() {
+        vals[k] = m[i][i];
+        for r in 0..n {
+            vecs[k][r] = v[r][i];
+        }
+    }
+    (vals, vecs)
 }
 
 /// Most rows of conditions a [`Rows`] holds: two ends and three

@@ -30,7 +30,8 @@ use super::config::{angle_between, Config};
 use super::constraints::{add_reaction_jacobian, joint_row, tyre_rows, Conditions, Source};
 use super::energy::{evaluate, EnergyError, Eval};
 use super::linalg::{
-    dot, eigenvalues_sym, is_positive_definite, lu_solve, mul, shifted_cholesky_solve, split,
+    dot, eigenvalues_sym, is_positive_definite, lu_solve, mul, shifted_cholesky_solve,
+    smallest_eigen, split,
     weighted_multipliers, Mat7, Vec7, MAX_ROWS, ZERO7, ZERO77,
 };
 use super::model::{Model, Rigidity};
@@ -499,7 +500,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             }
             #[cfg(feature = "std")]
             if std::env::var_os("TIPOVER_DEBUG").is_some() {
-                std::eprintln!("  it {} k {} nr {} rmax/w {:.3e} drift {:.2e} pd {} q {:.5}", *iterations, k, nr, rmax / w, drift, is_positive_definite(&sym, k), state.config.joint_rad);
+                std::eprintln!("  it {} k {} nr {} rmax/w {:.3e} drift {:.2e} pd {} q {:.5} E {:.9e} loads {:?} c {:?}", *iterations, k, nr, rmax / w, drift, is_positive_definite(&sym, k), state.config.joint_rad, ev.energy_j, ev.tyres.map(|t| t.law.load_n().round()), ev.tyres.map(|t| [t.ends[0].c, t.ends[1].c].map(|x| (x*1e9).round())));
             }
             *iterations += 1;
             if *iterations > MAX_ITERATIONS {
@@ -540,7 +541,18 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     _ => shifted_cholesky_solve(&sym, &r, k).0,
                 }
             } else {
-                shifted_cholesky_solve(&sym, &r, k).0
+                // Off a saddle: the modified Cholesky step, and along the
+                // direction of most negative curvature (down in energy) as
+                // far as the trust region lets it go.
+                let (mut y, _) = shifted_cholesky_solve(&sym, &r, k);
+                let (lowest, v) = smallest_eigen(&sym, k);
+                if lowest < 0.0 {
+                    let sign = if dot(&v, &r) >= 0.0 { 1.0 } else { -1.0 };
+                    for a in 0..k {
+                        y[a] += sign * TRUST * l * v[a];
+                    }
+                }
+                y
             };
             let mut step = ZERO7;
             for a in 0..k {
@@ -565,6 +577,20 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 }
             }
             ev = self.line_search(state, g, &ev, raw, slope * t)?;
+            // A tyre that came down without holding: the pass ends so that
+            // it takes hold (a contact that touches grips).
+            if (0..4).any(|i| !(state.active[i][0] || state.active[i][1]) && ev.tyres[i].law.load_n() > 0.0) {
+                let neg: Vec7 = core::array::from_fn(|i| ev.grad[i] / sc[i]);
+                let conds = self.conditions(&ev, state, hold);
+                let lambda = weighted_multipliers(conds.rows.as_slice(), &conds.weight[..conds.rows.len()], &neg, n);
+                return Ok(Converged {
+                    ev,
+                    conds,
+                    lambda,
+                    stability: f64::NAN,
+                    iterations: *iterations,
+                });
+            }
             let turned = self.turned(start, &state.config);
             let travel = (state.config.position_m - start.position_m).length() / l;
             if turned[0] > self.excursion_rad || turned[1] > self.excursion_rad || travel > self.travel {
@@ -807,7 +833,6 @@ fn add_drift_correction(
         }
     }
 }
-
 /// Where along a Newton step `raw` (the energy's slope `slope` and
 /// curvature `curvature` along it) the energy is least, when the step takes
 /// a point spring of the `ends` law across its kink (an end lifting or

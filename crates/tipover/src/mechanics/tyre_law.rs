@@ -19,7 +19,13 @@
 //!   triangle), 0 when both have. It is twice continuously differentiable
 //!   through an end's lift, and its roll stiffness is k w^2 / 12.
 //! - **Ends**: two point springs at the segment's ends, k / 2 each, each
-//!   unilateral: E = k (c0+^2 + c1+^2) / 4.
+//!   unilateral: E = k (c0+^2 + c1+^2) / 4, each spring taking hold over
+//!   its first `onset` of compression (E = k c^3 / (12 onset) there, then
+//!   k (c^2 - onset c + onset^2 / 3) / 4), so that the law is twice
+//!   continuously differentiable and Newton's method does not rock a tyre
+//!   from end to end across a kink. The onset is [`ENDS_ONSET`] of the
+//!   tyre's static deflection: the springs' force is k (c - onset / 2) / 2
+//!   beyond it, the rigid limit within that much.
 
 /// Which law a tyre follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,22 +76,35 @@ impl TyreState {
     }
 }
 
-/// The law `contact` for stiffness `k_n_m` at end compressions `c`.
-pub fn tyre_state(contact: TyreContact, k_n_m: f64, c: [f64; 2]) -> TyreState {
+/// The `ends` law's springs take hold over this fraction of the tyre's
+/// static deflection.
+pub const ENDS_ONSET: f64 = 0.01;
+
+/// The law `contact` for stiffness `k_n_m` at end compressions `c`; an
+/// `ends` spring takes hold over `onset_m` of compression.
+pub fn tyre_state(contact: TyreContact, k_n_m: f64, c: [f64; 2], onset_m: f64) -> TyreState {
     match contact {
         TyreContact::Bed => bed(k_n_m, c),
-        TyreContact::Ends => ends(k_n_m, c),
+        TyreContact::Ends => ends(k_n_m, c, onset_m),
     }
 }
 
-fn ends(k: f64, c: [f64; 2]) -> TyreState {
+fn ends(k: f64, c: [f64; 2], onset: f64) -> TyreState {
     let mut s = TyreState::default();
+    let q = 0.25 * k;
     for e in 0..2 {
-        if c[e] > 0.0 {
-            s.energy_j += 0.25 * k * c[e] * c[e];
-            s.force_n[e] = 0.5 * k * c[e];
-            s.stiffness_n_m[e][e] = 0.5 * k;
+        let x = c[e];
+        if !(x > 0.0) {
+            continue;
         }
+        let (phi, d1, d2) = if x < onset {
+            (x * x * x / (3.0 * onset), x * x / onset, 2.0 * x / onset)
+        } else {
+            (x * x - onset * x + onset * onset / 3.0, 2.0 * x - onset, 2.0)
+        };
+        s.energy_j += q * phi;
+        s.force_n[e] = q * d1;
+        s.stiffness_n_m[e][e] = q * d2;
     }
     s
 }
@@ -209,15 +228,16 @@ mod tests {
                 [0.015, -0.01],
                 [1e-4, 0.02],
                 [0.02, 1e-4],
+                [5e-4, 0.02],
             ] {
-                let s = tyre_state(law, k, c);
+                let s = tyre_state(law, k, c, 1e-3);
                 let h = 1e-7;
                 for e in 0..2 {
                     let mut up = c;
                     up[e] += h;
                     let mut dn = c;
                     dn[e] -= h;
-                    let (su, sd) = (tyre_state(law, k, up), tyre_state(law, k, dn));
+                    let (su, sd) = (tyre_state(law, k, up, 1e-3), tyre_state(law, k, dn, 1e-3));
                     let de = (su.energy_j - sd.energy_j) / (2.0 * h);
                     assert!((de - s.force_n[e]).abs() < 1e-6 * k * 0.02, "{law:?} {c:?}");
                     for j in 0..2 {
@@ -256,7 +276,7 @@ mod tests {
         // laws give the load k times the mean compression.
         let k = 2e5;
         let c = [0.01, 0.01 + 1e-9];
-        let (b, e) = (bed(k, c), ends(k, c));
+        let (b, e) = (bed(k, c), ends(k, c, 1e-9));
         assert!((b.load_n() - e.load_n()).abs() < 1e-6 * b.load_n());
         assert!((b.energy_j - e.energy_j).abs() < 1e-6 * b.energy_j);
     }
