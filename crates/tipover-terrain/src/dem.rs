@@ -241,14 +241,14 @@ fn metres_per_unit(crs: &Crs, lat_deg: f64) -> (f64, f64) {
     }
 }
 
-/// One cell of the bilinear surface (`Dem::cell_near`).
+/// The heights around one cell of the raster for its bicubic surface
+/// (`Dem::cubic_near`): nodes -1..=2 of the cell in each direction.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BilinearCell {
-    /// Heights of the corners (col, row), (col + 1, row), (col, row + 1),
-    /// (col + 1, row + 1) relative to `base_m`, m.
-    pub rel_m: [f64; 4],
-    /// The raster's base height, m.
-    pub base_m: f64,
+pub struct CubicCell {
+    /// Heights `h[row][col]` of the 4 x 4 nodes about the cell, relative to
+    /// the height given to [`Dem::cubic_near`], m (beyond the raster's
+    /// edge extended linearly from the two nodes inside it).
+    pub rel_m: [[f64; 4]; 4],
     /// The point's fractions within the cell along columns and rows, 0 to 1.
     pub fx: f64,
     /// See `fx`.
@@ -315,39 +315,13 @@ impl Dem {
         r.is_finite().then_some(self.base_m + r as f64)
     }
 
-    /// Bilinear height between cell centres at fractional (col, row), with
-    /// its derivatives per column and per row, m; `None` where a corner is
-    /// nodata or the point is outside the centres' extent.
-    #[inline]
-    pub fn bilinear(&self, col: f64, row: f64) -> Option<(f64, f64, f64)> {
-        self.bilinear_near(0, 0, col, row)
-    }
-
-    /// [`Dem::bilinear`] at cell (`col0` + `dc`, `row0` + `dr`): the
-    /// fractional part is taken from the offsets alone, so the result does
-    /// not depend on where the raster's origin is (a block of a larger
-    /// raster gives the same numbers as the whole, bit for bit).
-    #[inline]
-    pub fn bilinear_near(&self, col0: i64, row0: i64, dc: f64, dr: f64) -> Option<(f64, f64, f64)> {
-        let c = self.cell_near(col0, row0, dc, dr)?;
-        let [h00, h10, h01, h11] = c.rel_m;
-        let (fx, fy) = (c.fx, c.fy);
-        let h = h00 * (1.0 - fx) * (1.0 - fy)
-            + h10 * fx * (1.0 - fy)
-            + h01 * (1.0 - fx) * fy
-            + h11 * fx * fy;
-        let dc = (h10 - h00) * (1.0 - fy) + (h11 - h01) * fy;
-        let dr = (h01 - h00) * (1.0 - fx) + (h11 - h10) * fx;
-        Some((self.base_m + h, dc, dr))
-    }
-
-    /// The cell of the bilinear surface under (`col0` + `dc`, `row0` +
-    /// `dr`) ([`Dem::bilinear_near`]): its corners' heights and the point's
-    /// fractions within it; `None` off the raster or where a corner is nodata.
-    #[inline]
-    pub fn cell_near(&self, col0: i64, row0: i64, dc: f64, dr: f64) -> Option<BilinearCell> {
-        // Offsets beyond any raster's size are off it (and keep the cast
-        // to whole cells below exact).
+    /// The bicubic surface's heights around the point at `dc`, `dr`
+    /// cells from cell (`col0`, `row0`) (a site's cell, so that the
+    /// numbers do not depend on where the raster begins), relative to the
+    /// stored height `rel_site` (a site's: heights relative to the site, so
+    /// that the same terrain at any altitude gives the same numbers).
+    /// `None` off the raster or where a node of the 4 x 4 block is nodata.
+    pub fn cubic_near(&self, col0: i64, row0: i64, dc: f64, dr: f64, rel_site: f64) -> Option<CubicCell> {
         if !(dc.abs() < MAX_OFFSET_CELLS && dr.abs() < MAX_OFFSET_CELLS)
             || self.cols < 2
             || self.rows < 2
@@ -370,18 +344,42 @@ impl Dem {
         if !(i >= 0 && j >= 0 && i < last_c && j < last_r) {
             return None;
         }
-        let (i, j) = (i as usize, j as usize);
-        let at = |i: usize, j: usize| self.rel_m[j * self.cols + i] as f64;
-        let rel_m = [at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)];
-        if !rel_m.iter().all(|h| h.is_finite()) {
+        let at = |c: i64, r: i64| self.rel_m[(r as usize) * self.cols + c as usize] as f64;
+        // A node beyond the edge is extended linearly from the two inside.
+        let node = |c: i64, r: i64| {
+            let (cc, rr) = (c.clamp(0, last_c), r.clamp(0, last_r));
+            let mut h = at(cc, rr);
+            if c != cc {
+                let inner = if c < 0 { 1 } else { last_c - 1 };
+                h += h - at(inner, rr);
+            }
+            if r != rr {
+                let inner = if r < 0 { 1 } else { last_r - 1 };
+                h += at(cc, rr) - at(cc, inner);
+            }
+            h
+        };
+        let mut rel_m = [[0.0; 4]; 4];
+        for (b, row) in rel_m.iter_mut().enumerate() {
+            for (a, v) in row.iter_mut().enumerate() {
+                let h = node(i + a as i64 - 1, j + b as i64 - 1);
+                if !h.is_finite() {
+                    return None;
+                }
+                *v = h - rel_site;
+            }
+        }
+        Some(CubicCell { rel_m, fx, fy })
+    }
+
+    /// The stored height of cell (col, row) relative to the raster's base,
+    /// m; `None` for nodata or off the raster.
+    pub fn rel_height_m(&self, col: i64, row: i64) -> Option<f64> {
+        if !(col >= 0 && row >= 0 && (col as usize) < self.cols && (row as usize) < self.rows) {
             return None;
         }
-        Some(BilinearCell {
-            rel_m,
-            base_m: self.base_m,
-            fx,
-            fy,
-        })
+        let h = self.rel_m[row as usize * self.cols + col as usize] as f64;
+        h.is_finite().then_some(h)
     }
 
     /// CRS coordinates of fractional cell (col, row) (cell centres at whole numbers).

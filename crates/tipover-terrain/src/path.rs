@@ -433,8 +433,7 @@ impl Sample {
             Ok(s) => s.si_min(),
             Err(PlaceError::NoGround)
             | Err(PlaceError::HeldByFriction)
-            | Err(PlaceError::NoMode(_))
-            | Err(PlaceError::Stalled) => f64::INFINITY,
+            | Err(PlaceError::NoMode(_)) => f64::INFINITY,
             Err(_) => f64::NEG_INFINITY,
         }
     }
@@ -587,8 +586,7 @@ pub fn analyse(
             Ok(st) => st.si_min() < opt.danger_si || st.margin_rad() < opt.danger_margin_rad,
             Err(PlaceError::NoEquilibrium { .. })
             | Err(PlaceError::Gravity)
-            | Err(PlaceError::NoMode(_))
-            | Err(PlaceError::Stalled) => true,
+            | Err(PlaceError::NoMode(_)) => true,
             Err(PlaceError::NoGround) | Err(PlaceError::HeldByFriction) => false,
         };
         samples.push(Sample {

@@ -1,80 +1,60 @@
-//! A vehicle placed on a DEM at a site and heading: its equilibrium pose
-//! from the statics core on the terrain ([`crate::surface`]), and the loads
-//! and measures from that equilibrium (`tipover::measures`).
+//! A vehicle placed on a DEM at a site and heading (MODEL section 12): its
+//! equilibrium from the statics core on the terrain ([`crate::surface`]),
+//! and the loads and measures from that equilibrium.
 //!
 //! For one rigid body on rigid contacts where the terrain under the tyres'
-//! contact ends is a plane (within [`PLANAR_TOL_M`]) the measures are the
-//! closed forms of the support polygon under the gravity turned into the
-//! plane's frame, exactly as `tilt` and `circle` have them; everywhere else
-//! the core's equilibrium on the terrain gives them.
+//! contact ends is a plane (within [`PLANAR_TOL_M`]) the measures and loads
+//! are the closed forms of the support polygon under the gravity turned
+//! into the plane's frame, exactly as `tilt` and `circle` have them.
+//! Elsewhere the core's equilibrium on the terrain gives them; rigid tyres
+//! are then given the stiff default spring of MODEL section 10 (a rigid
+//! body on four points of uneven ground has no determinate answer).
 //!
-//! The vehicle stands straight (no steering); on a path its heading is the
-//! path's. Speed enters as the acceleration of the centre of gravity
-//! (centripetal and along the path), which turns the effective gravity.
+//! The vehicle is set down with its rim plane on the plane fitted under
+//! its contact ends and held at the site and heading while it settles
+//! ([`tipover::mechanics::Solver::place`]); so its pose does not depend on
+//! where the search started (a neighbouring cell's equilibrium, a warm
+//! start, or the set-down). Speed enters as the acceleration of the centre
+//! of gravity (centripetal and along the path), which turns the effective
+//! gravity.
 
 use glam::{DMat3, DVec2, DVec3};
-use tipover::ground::{Flat, Ground};
 use tipover::measures::evaluator::{Evaluator, EvaluatorError};
 use tipover::measures::loads::WheelLoads;
-use tipover::mechanics::modes::Modes;
+use tipover::mechanics::friction::{joint_held_by_friction, joint_moment_nm};
+use tipover::mechanics::{ContactSpec, Equilibrium, EquilibriumError, Modes, Placement as Hold, Rigidity, Solver, State};
+use tipover::support::loads::rigid_loads;
 use tipover::support::stability::{EdgeSide, StabilityError};
-use tipover::mechanics::equilibrium::State;
-use tipover::mechanics::kinematics::joint_held_by_friction;
-use tipover::mechanics::{ContactSpec, Equilibrium, EquilibriumError, Solver};
 use tipover::vehicle::Vehicle;
 use tipover::STANDARD_GRAVITY_M_S2;
 
 use crate::dem::Dem;
 pub use crate::surface::PLANAR_TOL_M;
-use crate::surface::{fit_plane, FittedPlane, LocalFrame, LocalGround, Site};
-
-/// The gap under the highest contact end when the vehicle is lowered onto
-/// the terrain, m (a micrometre: about where a rigid contact's spring takes
-/// hold).
-const LOWERING_GAP_M: f64 = 1e-6;
-/// The plays of the tyres' rocking, in multiples of the true one, through
-/// which a search that stalled is led again ([`settle`]).
-const PLAY_HOMOTOPY: [f64; 4] = [1e3, 1e2, 1e1, 1.0];
-/// Times a set-down still stalled is lifted and set down again before it
-/// has no answer (`PlaceError::Stalled`).
-const STALL_RETRIES: usize = 2;
-/// How far such a set-down is lifted before it is set down again, m: less
-/// than a sprung tyre's compression under its load, more than a Newton
-/// step near the kink of the tyre's law.
-const RETRY_LIFT_M: f64 = 2e-3;
+use crate::surface::{fit_plane, FittedPlane, LocalFrame, Site, TerrainGround};
 
 /// A vehicle ready to be placed on terrain many times.
 #[derive(Clone, Debug)]
 pub struct TerrainVehicle {
     evaluator: Evaluator,
-    /// The equilibrium on level ground, where a placement on a plane starts.
-    level: State,
     /// The tyres' contact ends with the vehicle straight, rear body frame, m.
     footprint: [DVec2; 8],
     held: bool,
-    /// Height of the system centre of gravity, m.
+    /// The centre of gravity at rest, rear body frame, m.
     cg_m: DVec3,
 }
 
 /// Why a vehicle cannot be placed on terrain at all.
 #[derive(Debug, thiserror::Error)]
 pub enum VehicleError {
-    /// The core could not build or settle it.
+    /// The core could not build it.
     #[error(transparent)]
     Evaluator(#[from] EvaluatorError),
-    /// No equilibrium on level ground.
-    #[error("no equilibrium on level ground: {0}")]
-    Level(EquilibriumError),
 }
 
 impl TerrainVehicle {
     /// The vehicle, straight, with its wheels' conditions.
     pub fn new(vehicle: &Vehicle, contacts: &ContactSpec) -> Result<Self, VehicleError> {
         let evaluator = Evaluator::new(vehicle, vehicle.straight(), contacts)?;
-        let level = Solver::new(evaluator.model(), &Flat)
-            .settle(DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_M_S2))
-            .map_err(VehicleError::Level)?
-            .state;
         let c = &evaluator.stance().contacts;
         let footprint = [
             c[0].a, c[0].b, c[1].a, c[1].b, c[2].a, c[2].b, c[3].a, c[3].b,
@@ -83,7 +63,6 @@ impl TerrainVehicle {
             held: joint_held_by_friction(evaluator.model()),
             cg_m: evaluator.cg_m(),
             evaluator,
-            level,
             footprint,
         })
     }
@@ -93,7 +72,8 @@ impl TerrainVehicle {
         &self.evaluator
     }
 
-    /// True when a free joint is held only by friction (no friction-free answer).
+    /// True when a free joint can be held by friction alone (where it
+    /// carries a moment there is no friction-free answer).
     pub fn held_by_friction(&self) -> bool {
         self.held
     }
@@ -101,6 +81,25 @@ impl TerrainVehicle {
     /// The footprint's contact ends, rear body frame, m.
     pub fn footprint(&self) -> &[DVec2; 8] {
         &self.footprint
+    }
+
+    /// Height of the centre of gravity above the ground at rest, m.
+    pub fn cg_height_m(&self) -> f64 {
+        self.cg_m.z
+    }
+
+    /// The centre of gravity at rest in the rear body frame, m.
+    pub fn cg_m(&self) -> DVec3 {
+        self.cg_m
+    }
+
+    /// The stiffness rigid tyres are given on uneven ground, N/m, per tyre
+    /// (none when every tyre has its own).
+    pub fn stiff_default_n_m(&self) -> Option<[f64; 4]> {
+        let t = self.evaluator.model().tyres();
+        t.iter()
+            .any(|t| t.rigid())
+            .then(|| core::array::from_fn(|i| t[i].stiffness_n_m(Rigidity::Uneven)))
     }
 }
 
@@ -155,9 +154,7 @@ pub struct Standing {
     pub roll_side: EdgeSide,
     /// The end the weakest longitudinal mode tips over.
     pub pitch_side: EdgeSide,
-    /// Wheel loads and LTR, when asked for (none for a rigid vehicle on a
-    /// plane within about 1e-3 degree of a tipping line, where the core's
-    /// penalty contacts have no equilibrium).
+    /// Wheel loads and LTR, when asked for.
     pub loads: Option<WheelLoads>,
     /// Closed form or the core.
     pub method: Method,
@@ -190,10 +187,6 @@ pub enum PlaceError {
     /// A free joint held by friction alone: no friction-free answer.
     #[error("the free joint is held by friction alone: no friction-free answer")]
     HeldByFriction,
-    /// The core's search for the equilibrium stalled near its start
-    /// without converging: it cannot say whether the vehicle stands.
-    #[error("the statics core's search stalled near its start: no answer")]
-    Stalled,
     /// The acceleration is not finite or the effective gravity does not press onto the ground.
     #[error("the effective gravity must be finite and press the vehicle onto the ground")]
     Gravity,
@@ -203,7 +196,7 @@ pub enum PlaceError {
     NoMode(&'static str),
 }
 
-/// The plane and frame under a placement.
+/// The site, the plane fitted under the footprint, and its frame.
 pub fn frame_at(
     dem: &Dem,
     tv: &TerrainVehicle,
@@ -212,11 +205,11 @@ pub fn frame_at(
     if !(p.col.is_finite() && p.row.is_finite() && p.yaw_rad.is_finite()) {
         return Err(PlaceError::NoGround);
     }
-    let site = Site::new(dem, p.col, p.row);
+    let site = Site::new(dem, p.col, p.row).ok_or(PlaceError::NoGround)?;
     let (s, c) = p.yaw_rad.sin_cos();
     let rot = |q: DVec2| DVec2::new(c * q.x - s * q.y, s * q.x + c * q.y);
     let pts = tv.footprint.map(rot);
-    let plane = fit_plane(dem, &site, &pts)
+    let plane = fit_plane(&TerrainGround::new(dem, site), &pts)
         .filter(|p| p.height_m.is_finite() && p.gradient.is_finite() && p.residual_m.is_finite())
         .ok_or(PlaceError::NoGround)?;
     let frame = LocalFrame::new(&plane, p.yaw_rad);
@@ -224,111 +217,86 @@ pub fn frame_at(
 }
 
 /// The vehicle at `p` on `dem`: its equilibrium and measures, and with
-/// `with_loads` its wheel loads (for a rigid vehicle on a plane that is
-/// one more solve of the core).
+/// `with_loads` its wheel loads. `warm` is a state to start the search
+/// from (a neighbouring placement's, at the same heading), `None` to set
+/// the vehicle down on the fitted plane; the answer is the same either
+/// way, to the solver's tolerance. The state reached is returned beside
+/// the answer (for the next placement's warm start).
 pub fn place(
     dem: &Dem,
     tv: &TerrainVehicle,
     p: &Placement,
     with_loads: bool,
 ) -> Result<Standing, PlaceError> {
-    let s = place_unchecked(dem, tv, p, with_loads)?;
-    // Never a NaN out: a degenerate case is an error.
-    let numbers = [
-        s.slope_along_rad,
-        s.cross_slope_rad,
-        s.slope_rad,
-        s.roll_rad,
-        s.pitch_rad,
-        s.si_roll,
-        s.si_pitch,
-        s.roll_margin_rad,
-        s.pitch_margin_rad,
-    ];
-    let loads_ok = s
-        .loads
-        .is_none_or(|l| l.normal_n.iter().all(|x| x.is_finite()) && l.ltr.is_finite());
-    if numbers.iter().all(|x| x.is_finite()) && loads_ok {
-        Ok(s)
-    } else {
-        Err(PlaceError::NoMode("finite"))
-    }
+    place_from(dem, tv, p, with_loads, None).0
 }
 
-fn place_unchecked(
+/// [`place`] with a warm start: see there.
+pub fn place_from(
     dem: &Dem,
     tv: &TerrainVehicle,
     p: &Placement,
     with_loads: bool,
+    warm: Option<&State>,
+) -> (Result<Standing, PlaceError>, Option<State>) {
+    let mut reached = None;
+    let r = place_inner(dem, tv, p, with_loads, warm, &mut reached).and_then(|s| {
+        // Never a NaN out: a degenerate case is an error.
+        let numbers = [
+            s.slope_along_rad,
+            s.cross_slope_rad,
+            s.slope_rad,
+            s.roll_rad,
+            s.pitch_rad,
+            s.si_roll,
+            s.si_pitch,
+            s.roll_margin_rad,
+            s.pitch_margin_rad,
+        ];
+        let loads_ok = s
+            .loads
+            .is_none_or(|l| l.normal_n.iter().all(|x| x.is_finite()) && l.ltr.is_finite());
+        if numbers.iter().all(|x| x.is_finite()) && loads_ok {
+            Ok(s)
+        } else {
+            Err(PlaceError::NoMode("finite"))
+        }
+    });
+    (r, reached)
+}
+
+fn place_inner(
+    dem: &Dem,
+    tv: &TerrainVehicle,
+    p: &Placement,
+    with_loads: bool,
+    warm: Option<&State>,
+    reached: &mut Option<State>,
 ) -> Result<Standing, PlaceError> {
     if !p.accel_m_s2.is_finite() {
         return Err(PlaceError::Gravity);
     }
     let (site, plane, frame) = frame_at(dem, tv, p)?;
-    let g_world = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_M_S2) - p.accel_m_s2;
-    let g = frame.to_local(g_world);
-    if !(g.z < 0.0) {
+    let g = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_M_S2) - p.accel_m_s2;
+    let g_local = frame.to_local(g);
+    if !(g_local.z < 0.0) {
         return Err(PlaceError::Gravity);
     }
     let along = frame.axes.x_axis;
     let left = frame.axes.y_axis;
-    let grad = plane.gradient;
     let slope_along_rad = (along.z / along.truncate().length()).atan();
     let cross_slope_rad = (left.z / left.truncate().length()).atan();
-    let slope_rad = grad.length().atan();
+    let slope_rad = plane.gradient.length().atan();
     let ev = &tv.evaluator;
     let model = ev.model();
-    let rigid_plane = ev.rigid_support().is_some() && plane.residual_m <= PLANAR_TOL_M;
-    if tv.held {
-        return Err(PlaceError::HeldByFriction);
-    }
-    let ground = LocalGround::new(dem, site, frame);
-    let solve = || -> Result<_, PlaceError> {
-        // Where the terrain under the tyres is a plane the vehicle starts
-        // from its level equilibrium in the plane's frame, as the core's
-        // evaluator and `tilt` do (the tilt raised from level). Elsewhere it
-        // is lowered onto the terrain: level in the frame, its lowest contact
-        // end just above the highest ground under an end, each tyre anchored
-        // where it touches (starting with ends in the ground would anchor
-        // them there and lock the tangential springs against the normal ones).
-        let mut s = tv.level;
-        if plane.residual_m > PLANAR_TOL_M {
-            let mut top = f64::NEG_INFINITY;
-            for q in &tv.footprint {
-                top = top.max(ground.height_m(*q).ok_or(PlaceError::NoGround)?);
-            }
-            s = State::REFERENCE;
-            s.config.position_m.z = top + LOWERING_GAP_M;
-        }
-        let solver = Solver::new(model, &ground);
-        let lowered = plane.residual_m > PLANAR_TOL_M;
-        let result = if lowered {
-            // Set down with its brakes on (so that it does not roll off on
-            // the wheels that touch first); once down, the grips relax and
-            // it settles with its wheels' own conditions.
-            settle(Solver::new(model, &ground).braked(), &mut s, g).and_then(|_| {
-                s = solver.relaxed(&s);
-                settle(solver, &mut s, g)
-            })
-        } else {
-            settle(solver, &mut s, g)
-        };
-        result.map_err(|e| match e {
-            EquilibriumError::NoNeighbour { stuck: true, .. } => PlaceError::Stalled,
-            EquilibriumError::NoNeighbour { rolls_away, .. } => {
-                PlaceError::NoEquilibrium { rolls_away }
-            }
-            EquilibriumError::Gravity => PlaceError::Gravity,
-            EquilibriumError::OffGround => PlaceError::NoGround,
-        })
-    };
     let attitude = |r: DMat3| {
-        let w = frame.axes * r;
-        let (x, y, z) = (w.x_axis, w.y_axis, w.z_axis);
+        let (x, y, z) = (r.x_axis, r.y_axis, r.z_axis);
         ((y.z).atan2(z.z), (-x.z).clamp(-1.0, 1.0).asin())
     };
-    if rigid_plane {
-        let st = ev.evaluate(g).map_err(|e| match e {
+    if ev.rigid_support().is_some() && plane.residual_m <= PLANAR_TOL_M {
+        // A rigid body on rigid contacts on a plane: the closed forms,
+        // under the gravity in the plane's frame.
+        let st = ev.evaluate(g_local).map_err(|e| match e {
             StabilityError::NoEquilibrium { rolls_away } => {
                 PlaceError::NoEquilibrium { rolls_away }
             }
@@ -336,13 +304,13 @@ fn place_unchecked(
             StabilityError::GravityNotIntoGround { .. } => PlaceError::Gravity,
             _ => PlaceError::NoMode("lateral or longitudinal"),
         })?;
-        // A rigid body on rigid contacts on a plane lies on it.
-        let (roll_rad, pitch_rad) = attitude(DMat3::IDENTITY);
-        // The loads from the core; at a tipping line, where the core's
-        // penalty contacts lose the equilibrium a little before the closed
-        // form does, there are none.
+        let (roll_rad, pitch_rad) = attitude(frame.axes);
         let loads = if with_loads {
-            solve().ok().map(|eq| WheelLoads::of(model, &eq, g))
+            rigid_loads(ev.stance(), model.mass_kg(), g_local).ok().map(|r| {
+                let x = ev.stance().longitudinal;
+                let wheels = [model.tyres()[0].wheels, model.tyres()[2].wheels];
+                WheelLoads::rigid(&r, wheels, DVec3::new(x.x, x.y, 0.0), model.mass_kg(), g_local)
+            })
         } else {
             None
         };
@@ -364,8 +332,32 @@ fn place_unchecked(
             method: Method::ClosedForm,
         });
     }
-    let eq = solve()?;
-    let m = modes(model, &eq, g);
+    let ground = TerrainGround::new(dem, site);
+    let solver = Solver::new(model, &ground);
+    let heading = DVec3::new(p.yaw_rad.cos(), p.yaw_rad.sin(), 0.0);
+    let hold = Hold {
+        site_m: DVec3::ZERO,
+        up: DVec3::Z,
+        heading,
+    };
+    let mut state = match warm {
+        Some(s) => *s,
+        None => State::REFERENCE.at(tipover::mechanics::Config {
+            position_m: frame.origin_m,
+            rotation: frame.axes,
+            joint_rad: 0.0,
+        }),
+    };
+    let eq = solver.place(&hold, &mut state, g).map_err(|e| match e {
+        EquilibriumError::NoNeighbour { rolls_away, .. } => PlaceError::NoEquilibrium { rolls_away },
+        EquilibriumError::Gravity => PlaceError::Gravity,
+        EquilibriumError::OffGround => PlaceError::NoGround,
+    })?;
+    *reached = Some(state);
+    if tv.held && held_there(model, &ground, &eq, g) {
+        return Err(PlaceError::HeldByFriction);
+    }
+    let m = Modes::new(model, &eq, g).measures();
     let (Some(roll), Some(pitch)) = (m.roll, m.pitch) else {
         return Err(PlaceError::NoMode(if m.roll.is_none() {
             "lateral"
@@ -393,52 +385,9 @@ fn place_unchecked(
     })
 }
 
-/// The equilibrium under `g` reached by `solver` from `s`, which is left
-/// where the search stopped. A search that stalls near its start (Newton
-/// rocking a tyre on and off the edge of its contact segment, where the
-/// tyre's law has its kink, or a tyre on a crease of the terrain) is
-/// started again: first from the same place, led through ever narrower
-/// plays of the tyres' rocking to the true one ([`Solver::with_play`]);
-/// then lifted a little from where it stopped, its grips relaxed, and set
-/// down again. Only a search stuck after all that has no answer.
-fn settle(
-    solver: Solver<'_, LocalGround<'_>>,
-    s: &mut State,
-    g: DVec3,
-) -> Result<Equilibrium, EquilibriumError> {
-    let stuck =
-        |r: &Result<_, _>| matches!(r, Err(EquilibriumError::NoNeighbour { stuck: true, .. }));
-    let start = *s;
-    let mut r = solver.solve(s, g);
-    if !stuck(&r) {
-        return r;
-    }
-    *s = start;
-    for factor in PLAY_HOMOTOPY {
-        r = solver.with_play(factor).solve(s, g);
-        if r.is_err() {
-            break;
-        }
-    }
-    for _ in 0..STALL_RETRIES {
-        if !stuck(&r) {
-            break;
-        }
-        *s = solver.relaxed(s);
-        s.config.position_m.z += RETRY_LIFT_M;
-        r = solver.solve(s, g);
-    }
-    r
-}
-
-impl TerrainVehicle {
-    /// Height of the centre of gravity above the ground at rest, m.
-    pub fn cg_height_m(&self) -> f64 {
-        self.cg_m.z
-    }
-
-    /// The centre of gravity at rest in the rear body frame, m.
-    pub fn cg_m(&self) -> DVec3 {
-        self.cg_m
-    }
+/// True when a joint that friction can hold carries a moment at `eq`.
+fn held_there(model: &tipover::mechanics::Model, ground: &TerrainGround<'_>, eq: &Equilibrium, g: DVec3) -> bool {
+    let w = model.mass_kg() * g.length();
+    joint_moment_nm(model, ground, Rigidity::Uneven, eq, g)
+        .is_some_and(|m| m.abs() > 1e-6 * w * model.length_m())
 }

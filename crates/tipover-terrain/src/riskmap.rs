@@ -13,8 +13,10 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+use tipover::mechanics::State;
+
 use crate::dem::Dem;
-use crate::placement::{place, PlaceError, Placement, TerrainVehicle};
+use crate::placement::{place_from, PlaceError, Placement, TerrainVehicle};
 
 /// Most headings per cell.
 pub const MAX_HEADINGS: usize = 360;
@@ -85,9 +87,8 @@ pub enum CellStatus {
     NoData = 2,
     /// A free joint held by friction alone: no friction-free answer.
     HeldByFriction = 3,
-    /// The core found an equilibrium but no tipping mode of some class
-    /// (seen with rigid contacts and a joint on uneven ground), or its
-    /// search stalled near the start: no answer.
+    /// The core found an equilibrium but no tipping mode of some class,
+    /// or a measure that is not a finite number: no answer.
     NoAnswer = 4,
 }
 
@@ -117,15 +118,34 @@ impl CellRisk {
     }
 }
 
+/// Warm starts for [`evaluate_cell`]: the last state reached at each
+/// heading and turn (a neighbouring cell's).
+#[derive(Clone, Debug)]
+pub struct Warm {
+    states: Vec<Option<State>>,
+}
+
+impl Warm {
+    /// No warm starts yet, for `options`' headings and turns.
+    pub fn new(options: &RiskOptions) -> Self {
+        Self {
+            states: vec![None; options.headings * 2],
+        }
+    }
+}
+
 /// The one function that computes a cell: the vehicle's rear axle centre
 /// at the cell's centre, at each heading (and with a speed in a turn
-/// either way). Everything a risk map computes goes through here.
+/// either way), each placement started from `warm`'s state at that
+/// heading (a neighbouring cell's) and leaving its own there. Everything a
+/// risk map computes goes through here.
 pub fn evaluate_cell(
     dem: &Dem,
     tv: &TerrainVehicle,
     col: usize,
     row: usize,
     options: &RiskOptions,
+    warm: &mut Warm,
 ) -> CellRisk {
     if dem.height_m(col, row).is_none() {
         return CellRisk::only(CellStatus::NoData);
@@ -141,10 +161,13 @@ pub fn evaluate_cell(
         _ => 0.0,
     };
     let turns: &[f64] = if a > 0.0 { &[1.0, -1.0] } else { &[0.0] };
+    if warm.states.len() < options.headings * 2 {
+        *warm = Warm::new(options);
+    }
     for k in 0..options.headings {
         let yaw = std::f64::consts::TAU * k as f64 / options.headings as f64;
         let (s, c) = yaw.sin_cos();
-        for &side in turns {
+        for (t, &side) in turns.iter().enumerate() {
             // Toward the inside of the turn: left (+) or right (-) of the heading.
             let accel = DVec3::new(-s, c, 0.0) * (a * side);
             let p = Placement {
@@ -153,7 +176,10 @@ pub fn evaluate_cell(
                 yaw_rad: yaw,
                 accel_m_s2: accel,
             };
-            match place(dem, tv, &p, false) {
+            let slot = &mut warm.states[2 * k + t];
+            let (r, reached) = place_from(dem, tv, &p, false, slot.as_ref());
+            *slot = reached;
+            match r {
                 Ok(st) => {
                     let m = st.margin_rad();
                     if (m as f32) < best.margin_rad {
@@ -166,9 +192,7 @@ pub fn evaluate_cell(
                 Err(PlaceError::HeldByFriction) => {
                     return CellRisk::only(CellStatus::HeldByFriction)
                 }
-                Err(PlaceError::NoMode(_)) | Err(PlaceError::Stalled) => {
-                    return CellRisk::only(CellStatus::NoAnswer)
-                }
+                Err(PlaceError::NoMode(_)) => return CellRisk::only(CellStatus::NoAnswer),
                 Err(_) => return CellRisk::only(CellStatus::CannotStand),
             }
         }
@@ -186,7 +210,8 @@ pub fn evaluate_cell(
 pub const BAND_ROWS: usize = 64;
 
 /// The map of `dem`, a band of `band_rows` rows at a time: each band's
-/// cells in parallel, then `sink(first_row, cells)` (row-major, the
+/// rows in parallel (each row's cells in order, each from its
+/// neighbour's equilibrium), then `sink(first_row, cells)` (row-major, the
 /// band's rows), then `progress(cells done so far)`. Stops at the first
 /// error of the sink.
 pub fn run<E>(
@@ -204,11 +229,18 @@ pub fn run<E>(
     for r0 in (0..rows).step_by(band_rows) {
         let r1 = (r0 + band_rows).min(rows);
         band.clear();
-        band.par_extend(
-            (r0 * cols..r1 * cols)
-                .into_par_iter()
-                .map(|k| evaluate_cell(dem, tv, k % cols, k / cols, options)),
-        );
+        let rows_done: Vec<Vec<CellRisk>> = (r0..r1)
+            .into_par_iter()
+            .map(|r| {
+                let mut warm = Warm::new(options);
+                (0..cols)
+                    .map(|c| evaluate_cell(dem, tv, c, r, options, &mut warm))
+                    .collect()
+            })
+            .collect();
+        for row in rows_done {
+            band.extend(row);
+        }
         sink(r0, &band)?;
         done += band.len() as u64;
         progress(done);
@@ -229,7 +261,10 @@ pub fn sample(
     let (cols, rows) = (dem.cols().div_ceil(stride), dem.rows().div_ceil(stride));
     let cells = (0..cols * rows)
         .into_par_iter()
-        .map(|k| evaluate_cell(dem, tv, (k % cols) * stride, (k / cols) * stride, options))
+        .map(|k| {
+            let mut warm = Warm::new(options);
+            evaluate_cell(dem, tv, (k % cols) * stride, (k / cols) * stride, options, &mut warm)
+        })
         .collect();
     (cols, rows, cells)
 }

@@ -15,6 +15,7 @@ mod surfaces;
 
 pub use plane::{GroundError, GroundPlane};
 pub use surfaces::{
+    bicubic, catmull_rom,
     Flat, HeightField, HeightFieldError, Obstacle, ObstacleShape, Platform, PlatformError,
 };
 

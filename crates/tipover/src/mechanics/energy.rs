@@ -81,9 +81,6 @@ impl TyreEval {
         (a + b) * 0.5 + (b - a) * f
     }
 
-    pub(crate) fn loaded(&self) -> bool {
-        self.law.load_n() > 0.0
-    }
 }
 
 /// The energy and its derivatives at a configuration.

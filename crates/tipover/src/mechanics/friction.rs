@@ -49,7 +49,7 @@ pub fn joint_held_by_friction(model: &Model) -> bool {
 /// springs exert on the front body at `eq` (the generalised force of the
 /// joint's angle), N m; `None` without a joint. Where a joint held by
 /// friction carries one, only the braked wheels' grip holds it.
-pub(crate) fn joint_moment_nm<G: Ground + ?Sized>(
+pub fn joint_moment_nm<G: Ground + ?Sized>(
     model: &Model,
     ground: &G,
     rigidity: Rigidity,
