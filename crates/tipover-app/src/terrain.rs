@@ -10,32 +10,23 @@ use tipover_terrain::riskmap::RiskOptions;
 
 use crate::error::{Arg, RequestError};
 
-/// Tyres deflecting less than this under a quarter of the vehicle's weight
-/// are warned of on terrain, m: their deflection is then of the size of
-/// the ground's rise across a tyre's width, and where a contact segment
-/// bears decides the loads (MODEL section 12; the publication's tractor on
-/// 2e6 N/m, 1.2 mm, agrees with 2e5 N/m, and on 2e7 N/m, 0.1 mm, does not).
-pub const MIN_TYRE_DEFLECTION_M: f64 = 5e-4;
-
-/// The vehicle of `file` ready for terrain, with a warning for tyres too
-/// stiff (or rigid) for uneven ground.
+/// The vehicle of `file` ready for terrain, with a note when it has rigid
+/// tyres: on uneven ground they are given the stiff default spring of
+/// MODEL section 10 (a rigid body on four points of uneven ground has no
+/// determinate answer).
 pub fn terrain_vehicle(
     file: &VehicleFile,
 ) -> Result<(TerrainVehicle, Option<String>), tipover_terrain::placement::VehicleError> {
     let tv = TerrainVehicle::new(&file.vehicle, &file.contacts)?;
-    let model = tv.evaluator().model();
-    let quarter_weight_n = model.mass_kg() * tipover::STANDARD_GRAVITY_M_S2 / 4.0;
-    let stiff = model
-        .tyres()
-        .iter()
-        .any(|t| t.rigid || quarter_weight_n / t.stiffness_n_m < MIN_TYRE_DEFLECTION_M);
-    let warning = stiff.then(|| {
+    let note = tv.stiff_default_n_m().map(|k| {
+        let k: Vec<String> = k.iter().map(|x| format!("{:.3e}", x)).collect();
         format!(
-            "rigid tyre contacts, or tyres deflecting less than {} mm under a quarter of the weight: where the ground under the tyres is not a plane the statics core's results with such tyres are noisy, and with a pivoting axle unreliable (at some poses margins several times smaller than on softer tyres, or no tipping mode); a tyre stiffness like a real tyre's (tyre_stiffness_n_m) gives smooth results (MODEL section 12)",
-            MIN_TYRE_DEFLECTION_M * 1e3
+            "rigid tyre contacts: where the ground under the tyres is not a plane they are given the stiff default spring, {} mm under the static load ({} N/m rear left, rear right, front left, front right), since a rigid body on four contacts of uneven ground has no determinate answer; give tyre_stiffness_n_m for the tyres' own (MODEL section 10)",
+            tipover::mechanics::model::STIFF_DEFLECTION_M * 1e3,
+            k.join(", ")
         )
     });
-    Ok((tv, warning))
+    Ok((tv, note))
 }
 
 /// A path's analysis, checked.
@@ -108,7 +99,6 @@ pub fn status(r: &Result<Standing, PlaceError>) -> &'static str {
         Err(PlaceError::HeldByFriction) => "held-by-friction",
         Err(PlaceError::Gravity) => "gravity-off-ground",
         Err(PlaceError::NoMode(_)) => "no-tipping-mode",
-        Err(PlaceError::Stalled) => "no-answer-stalled",
     }
 }
 

@@ -228,11 +228,11 @@ pub fn run(args: &Args) -> Result<bool> {
     let unanswered = res
         .samples
         .iter()
-        .filter(|s| matches!(s.result, Err(PlaceError::NoMode(_) | PlaceError::Stalled)))
+        .filter(|s| matches!(s.result, Err(PlaceError::NoMode(_))))
         .count();
     if unanswered > 0 {
         eprintln!(
-            "warning: {unanswered} of {} points have no answer from the statics core (they count as danger): its search stalled near the start, or it found an equilibrium without a tipping mode of some class (seen with rigid contacts on uneven ground: give the tyres a stiffness, tyre_stiffness_n_m)",
+            "warning: {unanswered} of {} points have no answer from the statics core (they count as danger): it found an equilibrium without a tipping mode of some class",
             res.samples.len()
         );
     }

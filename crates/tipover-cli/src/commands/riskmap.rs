@@ -34,10 +34,8 @@ use crate::terrain::{load_dem, load_vehicle};
 /// stands at every heading, 1 cannot stand: tips or rolls away at some
 /// heading, or a negative margin; 2 no data under the vehicle at some
 /// heading or off the raster; 3 held by friction: no friction-free
-/// answer; 4 no answer from the core: its search for the equilibrium
-/// stalled near the start even when set down again, or an equilibrium
-/// without a tipping mode of some class, seen with rigid contacts and a
-/// joint on uneven ground, where tyre springs give answers). Bands 1-3 are nodata (-9999)
+/// answer; 4 no answer from the core: an equilibrium without a tipping
+/// mode of some class, or a measure that is not a number). Bands 1-3 are nodata (-9999)
 /// where the status is 2, 3 or 4, and where the core finds no equilibrium.
 ///
 /// Memory: the DEM (4 bytes a cell), one band of 64 rows of results (16
@@ -270,7 +268,7 @@ pub fn run(args: &Args) -> Result<()> {
         dem.scale_note()
     );
     println!(
-        "cells: {} stand at every heading, {} cannot stand, {} no data under the vehicle, {} held by friction, {} no answer from the core (its search stalled, or no tipping mode)",
+        "cells: {} stand at every heading, {} cannot stand, {} no data under the vehicle, {} held by friction, {} no answer from the core (no tipping mode)",
         summary.counts[0], summary.counts[1], summary.counts[2], summary.counts[3], summary.counts[4]
     );
     if let Some((m, c, r, yaw)) = summary.lowest {

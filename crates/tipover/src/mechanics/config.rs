@@ -38,6 +38,13 @@ impl Config {
         joint_rad: 0.0,
     };
 
+    /// The configuration moved by `d`: a translation (m), a turn about the
+    /// world's axes through the rear body's origin (a rotation vector,
+    /// rad), and the joint's angle (rad).
+    pub fn moved(&self, d: [f64; 7]) -> Config {
+        self.stepped(&d, true)
+    }
+
     /// The configuration moved by the increment `d` (the joint's entry
     /// only with a joint).
     pub(crate) fn stepped(&self, d: &Vec7, joint: bool) -> Config {

@@ -6,7 +6,7 @@ use glam::{DMat3, DVec2, DVec3};
 
 use super::config::Config;
 use super::model::Model;
-use super::solver::{Placement, State};
+use super::solver::{Equilibrium, EquilibriumError, Placement, Solver, State};
 use crate::ground::Ground;
 
 /// The vehicle on `ground` with its rear axle centre over the frame's
@@ -15,21 +15,47 @@ use crate::ground::Ground;
 /// eight contact ends, so that on a plane each tyre carries its static
 /// load. The reference configuration itself on the plane z = 0.
 pub fn set_down<G: Ground + ?Sized>(model: &Model, ground: &G) -> State {
+    set_down_heading(model, ground, DVec2::X)
+}
+
+/// [`set_down`] with the nose along `heading` (unit, seen from above).
+pub fn set_down_heading<G: Ground + ?Sized>(model: &Model, ground: &G, heading: DVec2) -> State {
     if let Some(p) = ground.plane() {
-        if p.height_m == 0.0 && p.gradient == DVec2::ZERO {
+        if p.height_m == 0.0 && p.gradient == DVec2::ZERO && heading == DVec2::X {
             return State::REFERENCE;
         }
     }
+    let (s, c) = (heading.y, heading.x);
     let mut pts = [DVec2::ZERO; 8];
     for (i, t) in model.tyres.iter().enumerate() {
         for e in 0..2 {
-            pts[2 * i + e] = t.ends_m[e].truncate();
+            let q = t.ends_m[e].truncate();
+            pts[2 * i + e] = DVec2::new(c * q.x - s * q.y, s * q.x + c * q.y);
         }
     }
     let Some((c, grad)) = fit_plane(ground, &pts) else {
         return State::REFERENCE;
     };
-    State::REFERENCE.at(plane_config(c, grad, DVec2::X))
+    State::REFERENCE.at(plane_config(c, grad, heading))
+}
+
+/// The vehicle set down on `ground` with its rear axle centre over the
+/// origin and its nose along `heading`, and settled there under `g`: its
+/// equilibrium and the state reached.
+pub fn settle<G: Ground + ?Sized>(
+    model: &Model,
+    ground: &G,
+    heading: DVec2,
+    g: DVec3,
+) -> Result<(Equilibrium, State), EquilibriumError> {
+    let mut state = set_down_heading(model, ground, heading);
+    let hold = Placement {
+        site_m: DVec3::ZERO,
+        up: DVec3::Z,
+        heading: DVec3::new(heading.x, heading.y, 0.0).normalize(),
+    };
+    let eq = Solver::new(model, ground).place(&hold, &mut state, g)?;
+    Ok((eq, state))
 }
 
 /// The configuration whose rim plane is the plane z = c + grad . (x, y),

@@ -11,6 +11,7 @@ use std::f64::consts::FRAC_PI_2;
 use glam::{DVec2, DVec3};
 use tipover::ground::{Flat, HeightField};
 use tipover::support::overturn::static_overturn;
+use tipover::mechanics::placement::settle;
 use tipover::mechanics::continuation::overturn;
 use tipover::mechanics::{ContactSpec, EventKind, Model, OverturnError, Solver, Wheels};
 use tipover::scenarios::tilt::{tilt, tilted_gravity, TiltError};
@@ -162,9 +163,7 @@ fn level_ground_deflection_is_load_over_stiffness() {
         ..ContactSpec::braked()
     };
     let m = Model::new(&v, v.straight(), &contacts).unwrap();
-    let eq = Solver::new(&m, &Flat)
-        .settle(DVec3::new(0.0, 0.0, -G))
-        .unwrap();
+    let eq = settle(&m, &Flat, DVec2::X, DVec3::new(0.0, 0.0, -G)).unwrap().0;
     let w = 950.0 * G;
     let rear = w * (1.2 - 0.8) / 1.2 / 2.0;
     let front = w * 0.8 / 1.2 / 2.0;
@@ -230,13 +229,15 @@ fn the_equilibrium_is_an_energy_minimum() {
     let m = Model::new(&v, v.straight(), &contacts).unwrap();
     let solver = Solver::new(&m, &Flat);
     let g = tilted_gravity(DVec2::X, 1.2)(20f64.to_radians());
-    let eq = solver.settle(g).unwrap();
-    let e0 = solver.energy_j(&eq.state, g).unwrap();
-    for i in 0..7 {
+    let eq = settle(&m, &Flat, DVec2::X, g).unwrap().0;
+    let e0 = solver.energy_j(&eq.state.config, g).unwrap();
+    // The motions the tyres' springs resist (the grips hold the others):
+    // sinking, rolling, pitching, and the joint.
+    for i in [2, 3, 4, 6] {
         for sign in [1.0, -1.0] {
             let mut d = [0.0; 7];
             d[i] = sign * 1e-4;
-            let e = solver.energy_j(&solver.perturbed(&eq.state, d), g).unwrap();
+            let e = solver.energy_j(&eq.state.config.moved(d), g).unwrap();
             assert!(e > e0, "coordinate {i} by {}: {e} <= {e0}", d[i]);
         }
     }
@@ -285,12 +286,12 @@ fn a_sloped_height_field_is_the_tilted_gravity() {
     // Start the vehicle on the slope: the reference configuration turned
     // into the plane is reached by the solver from level contact.
     let solver = Solver::new(&m, &field);
-    let mut s = tipover::mechanics::equilibrium::State::REFERENCE;
+    let mut s = tipover::mechanics::State::REFERENCE;
     s.config.rotation = glam::DMat3::from_rotation_x(slope);
     let on_field = solver.solve(&mut s, DVec3::new(0.0, 0.0, -G)).unwrap();
-    let flat = Solver::new(&m, &Flat)
-        .settle(DVec3::new(0.0, -G * slope.sin(), -G * slope.cos()))
-        .unwrap();
+    let flat = settle(&m, &Flat, DVec2::X, DVec3::new(0.0, -G * slope.sin(), -G * slope.cos()))
+        .unwrap()
+        .0;
     for i in 0..4 {
         assert!(
             (on_field.loads_n[i] - flat.loads_n[i]).abs() < 1e-3 * 950.0 * G,
@@ -357,7 +358,7 @@ fn on_rolling_wheels_it_rolls_away_except_broadside() {
     let rolling = ContactSpec {
         rear: Wheels::Rolling,
         front: Wheels::Rolling,
-        stiffness_n_m: [None; 4],
+        ..ContactSpec::braked()
     };
     let r = tilt(&v, &rolling, 0.3, None).unwrap();
     let e = r.overturn.loss().unwrap();

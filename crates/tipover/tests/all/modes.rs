@@ -19,7 +19,7 @@ use glam::{DMat3, DVec2, DVec3};
 use tipover::ground::HeightField;
 use tipover::measures::evaluator::Evaluator;
 use tipover::mechanics::modes::Modes;
-use tipover::mechanics::equilibrium::State;
+use tipover::mechanics::placement::settle;
 use tipover::mechanics::{ContactSpec, Equilibrium, Model, Solver};
 use tipover::scenarios::tilt::tilted_gravity;
 use tipover::STANDARD_GRAVITY_M_S2 as G;
@@ -159,24 +159,10 @@ fn wavy(amplitude_m: f64) -> Vec<f64> {
 /// brakes on, then its grips relaxed once down, and settled with its
 /// wheels' own conditions).
 fn lowered(model: &Model, field: &HeightField, yaw: f64) -> Option<Equilibrium> {
-    use tipover::ground::Ground;
-    let solver = Solver::new(model, field);
-    let set_down = Solver::new(model, field).braked();
-    let mut s = State::REFERENCE;
-    s.config.rotation = DMat3::from_rotation_x(0.15f64.atan()) * DMat3::from_rotation_z(yaw);
-    let top = model
-        .tyres()
-        .iter()
-        .flat_map(|t| t.ends_m)
-        .map(|p| {
-            let w = s.config.rotation * p;
-            field.height_m(w.truncate()).unwrap() - w.z
-        })
-        .fold(f64::NEG_INFINITY, f64::max);
-    s.config.position_m.z = top + 1e-6;
-    set_down.solve(&mut s, DVec3::new(0.0, 0.0, -G)).ok()?;
-    s = solver.relaxed(&s);
-    solver.solve(&mut s, DVec3::new(0.0, 0.0, -G)).ok()
+    let g = DVec3::new(0.0, 0.0, -G);
+    settle(model, field, DVec2::new(yaw.cos(), yaw.sin()), g)
+        .ok()
+        .map(|(eq, _)| eq)
 }
 
 #[test]
@@ -191,7 +177,7 @@ fn a_rigid_tractor_on_uneven_ground_tips_about_its_loaded_ends() {
     for k in 0..16 {
         let yaw = TAU * k as f64 / 16.0;
         let eq = lowered(&model, &field, yaw).expect("stands on the gentle waves");
-        let m = modes(&model, &eq, g);
+        let m = Modes::new(&model, &eq, g).measures();
         let ends = loaded(&model, &eq);
         let support = Support::of(&eq);
         let axes = (0..ends.len()).flat_map(|i| (i + 1..ends.len()).map(move |j| (i, j)));
@@ -229,7 +215,7 @@ fn a_free_pivoting_axle_tips_about_the_lines_from_the_rear_contacts_to_the_pivot
         let g = tilted_gravity(ev.stance().longitudinal, heading)(8f64.to_radians());
         let eq = ev.equilibrium(g).unwrap();
         assert_eq!(eq.at_stop, 0, "heading {k}: the axle is free at 8 degrees");
-        let m = modes(model, &eq, g);
+        let m = Modes::new(model, &eq, g).measures();
         let ends = loaded(model, &eq);
         let (rear, front) = by_axle(&ends);
         let p = eq.point_m(model, 0, pivot);
@@ -276,7 +262,7 @@ fn a_pivoting_axle_on_tyre_springs_has_its_modes_on_uneven_ground() {
     for k in 0..24 {
         let yaw = TAU * k as f64 / 24.0;
         let eq = lowered(&model, &field, yaw).expect("stands on the gentle waves");
-        let m = modes(&model, &eq, g);
+        let m = Modes::new(&model, &eq, g).measures();
         assert!(m.roll.is_some() && m.pitch.is_some(), "heading {k}: {m:?}");
         assert!(
             m.roll_margin_rad > 0.0 && m.pitch_margin_rad > 0.0,
@@ -337,7 +323,7 @@ fn an_oscillating_articulated_tractor_tips_over_its_axles() {
     let rigid = ContactSpec::defaults(&v);
     let ev = Evaluator::new(&v, v.straight(), &rigid).unwrap();
     let check = |model: &Model, eq: &Equilibrium, g: DVec3, tol: f64, what: &str| {
-        let m = modes(model, eq, g);
+        let m = Modes::new(model, eq, g).measures();
         assert!(m.roll.is_some() && m.pitch.is_some(), "{what}: {m:?}");
         assert!(m.roll_margin_rad > 0.0, "{what}: {m:?}");
         let (rear, front) = by_axle(&loaded(model, eq));
