@@ -81,12 +81,12 @@ impl Conditions {
     }
 }
 
-/// The tyres' tangential rows at `ev` for the tyres whose contact ends
-/// `active` bear, every wheel taken as braked when `braked`: across the
-/// wheel at the tyre's centre (the same row at any point of the segment);
-/// along it at a braked tyre's centre of pressure (so that the vehicle can
+/// The tyres' tangential rows along their wheels at `ev` for the tyres
+/// whose contact ends `active` bear, every wheel taken as braked when
+/// `braked`: at a braked tyre's centre of pressure (so that the vehicle can
 /// turn about where a braked tyre bears, its edge once it rolls onto it);
-/// a differential's rolling at its two tyres' centres.
+/// a differential's rolling at its two tyres' centres. Across the wheel a
+/// tyre gives a little ([`lateral_grips`]).
 pub(crate) fn tyre_rows(
     model: &Model,
     ev: &Eval,
@@ -105,8 +105,7 @@ pub(crate) fn tyre_rows(
         let load = law.load_n().max(0.0);
         let centre = f.point(t.body, t.centre_m());
         let rot = f.rot[centre.body];
-        let (lat, fwd) = (rot * t.lateral, rot * t.forward);
-        out.push(centre.along(lat), load, Source::Tyre { tyre: i, dir: lat, at: centre.p });
+        let fwd = rot * t.forward;
         let wheels = if braked { Wheels::Braked } else { t.wheels };
         if wheels == Wheels::Braked {
             let at = ev.tyres[i].centre_of_pressure_m();
@@ -281,6 +280,52 @@ fn add_cop_jacobian(k: &mut Mat7, fr: &Frames, ev: &Eval, tyre: usize, pk: &Poin
             k[6][j] += q * dfrac;
         }
     }
+}
+
+/// A tyre gives sideways by this fraction of the vehicle's length under a
+/// sideways force equal to its static load: enough that a pivoting axle
+/// swings on rigid contacts (its tyres scrub a few micrometres across the
+/// ground as it does), small enough that no result moves by it (a contact
+/// creeps a tenth of a millimetre at a friction demand of one).
+pub const LATERAL_GIVE: f64 = 1e-4;
+
+/// One tyre's grip across its wheel: a stiff spring on the velocity of its
+/// segment across the wheel (the same at every point of the segment, so
+/// it is taken at the centre).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LateralGrip {
+    pub(crate) row: Vec7,
+    /// Stiffness, N/m: the tyre's static load over [`LATERAL_GIVE`] of the
+    /// vehicle's length.
+    pub(crate) k: f64,
+    pub(crate) dir: DVec3,
+    pub(crate) at: DVec3,
+    pub(crate) body: usize,
+}
+
+/// The lateral grips of the tyres `active` at `ev` (`None` for the others).
+pub(crate) fn lateral_grips(
+    model: &Model,
+    ev: &Eval,
+    active: &[[bool; 2]; 4],
+    rigidity: super::model::Rigidity,
+) -> [Option<LateralGrip>; 4] {
+    let f = &ev.frames;
+    core::array::from_fn(|i| {
+        let t = &model.tyres[i];
+        if !(active[i][0] || active[i][1]) {
+            return None;
+        }
+        let centre = f.point(t.body, t.centre_m());
+        let dir = f.rot[centre.body] * t.lateral;
+        Some(LateralGrip {
+            row: centre.along(dir),
+            k: t.static_load_n(rigidity) / (LATERAL_GIVE * model.length_m),
+            dir,
+            at: centre.p,
+            body: centre.body,
+        })
+    })
 }
 
 #[cfg(test)]

@@ -325,7 +325,7 @@ pub(crate) fn evaluate<G: Ground + ?Sized>(
         let pre = t.preload_m(rigidity);
         let (e0, j0) = end_eval(ground, &frames, t.body, t.ends_m[0], &z, pre)?;
         let (e1, j1) = end_eval(ground, &frames, t.body, t.ends_m[1], &z, pre)?;
-        let law = tyre_state(t.law, t.stiffness_n_m(rigidity), [e0.c, e1.c], pre * super::tyre_law::ENDS_ONSET);
+        let law = tyre_state(t.law, t.stiffness_n_m(rigidity), [e0.c, e1.c], t.onset_m[rigidity as usize]);
         tyres[i] = TyreEval {
             ends: [e0, e1],
             law,

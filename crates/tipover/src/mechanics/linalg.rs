@@ -179,7 +179,7 @@ pub(crate) fn smallest_eigen(a: &Mat7, n: usize) -> (f64, Vec7) {
 
 /// Eigenvalues, ascending, with their unit eigenvectors (as rows) in the
 /// same order.
-fn eigen_sym(a: &Mat7, n: usize) -> (Vec7, [Vec7; N]) {
+pub(crate) fn eigen_sym(a: &Mat7, n: usize) -> (Vec7, [Vec7; N]) {
     let mut m = *a;
     let mut v = ZERO77;
     for (i, row) in v.iter_mut().enumerate().take(n) {

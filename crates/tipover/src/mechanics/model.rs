@@ -208,6 +208,9 @@ pub struct TyreModel {
     /// [`Rigidity`] (the same for a sprung tyre).
     pub(crate) stiffness_n_m: [f64; 2],
     pub(crate) static_load_n: [f64; 2],
+    /// The compression over which an `ends` spring takes hold, m, for each
+    /// [`Rigidity`].
+    pub(crate) onset_m: [f64; 2],
 }
 
 impl TyreModel {
@@ -243,14 +246,14 @@ impl TyreModel {
 }
 
 /// A rigid contact on a plane deflects by this fraction of the vehicle's
-/// size under its static load: small enough that angles are within about
+/// size under a quarter of the weight: small enough that angles are within about
 /// a micro-radian of the rigid limit, large enough that the stiffness keeps
 /// the systems of seven unknowns well conditioned in f64 (the stiffness
 /// over the weight's own is about a million).
 pub const RIGID_DEFLECTION: f64 = 1e-6;
 
-/// A rigid contact on uneven ground deflects by this under its static
-/// load, m (MODEL section 10): a rigid body on four contacts of uneven
+/// A rigid contact on uneven ground deflects by this under a quarter of the
+/// weight, m (MODEL section 10): a rigid body on four contacts of uneven
 /// ground is not determinate, so rigid tyres are given this stated stiff
 /// spring there.
 pub const STIFF_DEFLECTION_M: f64 = 1e-3;
@@ -431,6 +434,7 @@ impl Model {
                 },
                 stiffness_n_m: [0.0; 2],
                 static_load_n: [0.0; 2],
+                onset_m: [0.0; 2],
             }
         });
         let mut model = Self {
@@ -445,24 +449,22 @@ impl Model {
         Ok(model)
     }
 
-    /// Each tyre's stiffness and static load under both rigidities.
+    /// Each tyre's stiffness and static load under both rigidities: rigid
+    /// tyres are equal stiff springs, deflecting by the rigidity's
+    /// deflection under an even share of the weight.
     fn set_stiffness(&mut self) -> Result<(), ModelError> {
         let w = self.mass_kg * crate::STANDARD_GRAVITY_M_S2;
         for rigidity in [Rigidity::Plane, Rigidity::Uneven] {
-            // Rigid tyres are equal stiff springs: their static loads
-            // follow from the shares of equal springs, their stiffness from
-            // the deflection asked for under that load.
-            let trial: [f64; 4] = core::array::from_fn(|i| {
-                self.tyres[i].given_stiffness_n_m.unwrap_or(w / 4.0 / self.deflection_m(rigidity))
+            let k: [f64; 4] = core::array::from_fn(|i| {
+                self.tyres[i]
+                    .given_stiffness_n_m
+                    .unwrap_or(w / 4.0 / self.deflection_m(rigidity))
             });
-            let loads = self.static_loads(&trial)?;
-            let d = self.deflection_m(rigidity);
+            let loads = self.static_loads(&k)?;
             for (i, t) in self.tyres.iter_mut().enumerate() {
                 t.static_load_n[rigidity as usize] = loads[i];
-                t.stiffness_n_m[rigidity as usize] = match t.given_stiffness_n_m {
-                    Some(k) => k,
-                    None => loads[i] / d,
-                };
+                t.stiffness_n_m[rigidity as usize] = k[i];
+                t.onset_m[rigidity as usize] = super::tyre_law::ENDS_ONSET * (w / 4.0) / k[i];
             }
         }
         Ok(())
@@ -476,16 +478,17 @@ impl Model {
         }
     }
 
-    /// The static loads on level ground of springs `k` at the contact
-    /// centres: the least sum of load^2 / k that balances the weight (its
-    /// force and moments about x and y) and, with a joint, the moment
-    /// about the joint's axis of the front body's weight.
+    /// The static loads on level ground of springs `k`: the least sum of
+    /// load^2 / k that balances the weight (its force and moments about x
+    /// and y) and, with a joint, the moment about the joint's axis of the
+    /// front body's weight. Each tyre's spring is taken at its contact
+    /// centre; where that would have a tyre pull (a centre of gravity near
+    /// the support's edge, a wide steering), each tyre's two segment ends
+    /// are taken instead (k / 2 each), the ends that would pull let go, and
+    /// the tyre's load is its ends' sum.
     fn static_loads(&self, k: &[f64; 4]) -> Result<[f64; 4], ModelError> {
         let g = crate::STANDARD_GRAVITY_M_S2;
         let down = DVec3::new(0.0, 0.0, -g);
-        let mut rows: [[f64; 4]; 4] = [[0.0; 4]; 4];
-        let mut rhs = [0.0; 4];
-        let mut nr = 3;
         let mut weight_moment = DVec3::ZERO;
         let mut w = 0.0;
         for b in self.bodies() {
@@ -493,50 +496,87 @@ impl Model {
             w += m * g;
             weight_moment += b.cg_under(down) * (m * g);
         }
-        for (i, t) in self.tyres.iter().enumerate() {
-            let c = t.centre_m();
-            rows[0][i] = 1.0;
-            rows[1][i] = c.y;
-            rows[2][i] = c.x;
-        }
-        rhs[0] = w;
-        rhs[1] = weight_moment.y;
-        rhs[2] = weight_moment.x;
-        if let Some(j) = &self.joint {
-            // Moment about the joint's axis of body 1's upward tyre loads
-            // and downward weight: z . (a x (p - j)).
-            let arm = |p: DVec3| DVec3::Z.dot(j.axis.cross(p - j.point_m));
-            for (i, t) in self.tyres.iter().enumerate() {
-                if t.body == 1 {
-                    rows[3][i] = arm(t.centre_m());
-                }
-            }
+        let mut rhs = [w, weight_moment.y, weight_moment.x, 0.0];
+        let joint_arm = self.joint.map(|j| {
+            // Moment about the joint's axis of body 1's upward loads and
+            // downward weight: z . (a x (p - j)).
+            move |p: DVec3| DVec3::Z.dot(j.axis.cross(p - j.point_m))
+        });
+        let nr = if let Some(arm) = joint_arm {
             let b = &self.bodies[1];
             rhs[3] = arm(b.cg_under(down)) * b.total_mass_kg() * g;
-            nr = 4;
-        }
-        // loads = diag(k) A^T mu with (A diag(k) A^T) mu = rhs.
-        let mut m: Mat7 = ZERO77;
-        let mut r: Vec7 = ZERO7;
-        for a in 0..nr {
-            for b in 0..nr {
-                m[a][b] = (0..4).map(|i| rows[a][i] * k[i] * rows[b][i]).sum();
+            4
+        } else {
+            3
+        };
+        // Points: the four centres, or the eight ends.
+        let solve = |pts: &[(DVec3, usize, f64)], on: &[bool]| -> Option<[f64; 8]> {
+            let row = |p: &(DVec3, usize, f64)| -> [f64; 4] {
+                let arm = match (&joint_arm, p.1) {
+                    (Some(arm), 1) => arm(p.0),
+                    _ => 0.0,
+                };
+                [1.0, p.0.y, p.0.x, arm]
+            };
+            let mut m: Mat7 = ZERO77;
+            let mut r: Vec7 = ZERO7;
+            for (p, &o) in pts.iter().zip(on) {
+                if o {
+                    let q = row(p);
+                    for a in 0..nr {
+                        for b in 0..nr {
+                            m[a][b] += q[a] * p.2 * q[b];
+                        }
+                    }
+                }
             }
-            r[a] = rhs[a];
+            r[..nr].copy_from_slice(&rhs[..nr]);
+            let mu = lu_solve(&m, &r, nr)?;
+            let mut out = [0.0; 8];
+            for (k, (p, &o)) in pts.iter().zip(on).enumerate() {
+                if o {
+                    let q = row(p);
+                    out[k] = p.2 * (0..nr).map(|a| q[a] * mu[a]).sum::<f64>();
+                }
+            }
+            Some(out)
+        };
+        let centres: [(DVec3, usize, f64); 4] =
+            core::array::from_fn(|i| (self.tyres[i].centre_m(), self.tyres[i].body, k[i]));
+        if let Some(n) = solve(&centres, &[true; 4]) {
+            if n[..4].iter().all(|&x| x > 1e-6 * w) {
+                return Ok([n[0], n[1], n[2], n[3]]);
+            }
         }
-        let mu = lu_solve(&m, &r, nr).ok_or(ModelError::StaticLoad {
+        let ends: [(DVec3, usize, f64); 8] = core::array::from_fn(|e| {
+            let t = &self.tyres[e / 2];
+            (t.ends_m[e % 2], t.body, 0.5 * k[e / 2])
+        });
+        let mut on = [true; 8];
+        for _ in 0..16 {
+            let Some(n) = solve(&ends, &on) else { break };
+            // Drop the end that pulls most; when none pulls, done.
+            let worst = (0..8)
+                .filter(|&e| on[e])
+                .min_by(|&a, &b| n[a].total_cmp(&n[b]))
+                .filter(|&e| n[e] < 0.0);
+            match worst {
+                Some(e) => on[e] = false,
+                None => {
+                    let loads: [f64; 4] = core::array::from_fn(|i| n[2 * i] + n[2 * i + 1]);
+                    for (index, &load_n) in loads.iter().enumerate() {
+                        if !(load_n >= 0.0) {
+                            return Err(ModelError::StaticLoad { index, load_n });
+                        }
+                    }
+                    return Ok(loads);
+                }
+            }
+        }
+        Err(ModelError::StaticLoad {
             index: 0,
             load_n: f64::NAN,
-        })?;
-        let loads: [f64; 4] = core::array::from_fn(|i| {
-            k[i] * (0..nr).map(|a| rows[a][i] * mu[a]).sum::<f64>()
-        });
-        for (index, &load_n) in loads.iter().enumerate() {
-            if !(load_n > 1e-6 * w) {
-                return Err(ModelError::StaticLoad { index, load_n });
-            }
-        }
-        Ok(loads)
+        })
     }
 
     /// Total mass with liquid, kg.

@@ -112,13 +112,20 @@ const ENDS: usize = 8;
 const STILL: f64 = 1e-9;
 /// Indices this close (relative) are equal: rounding apart.
 const SI_TIE: f64 = 1e-9;
+/// An end that stays in touch in a unit mode and moves across its wheel
+/// faster than this (m per radian over the vehicle's length) would slide:
+/// the motion is not a tipping mode.
+const SLIDE: f64 = 1e-3;
 
-/// A loaded contact end.
+/// A loaded contact end: its body, where it is, the ground's normal under
+/// it, its wheel's direction across (and, braked, along) the ground.
 #[derive(Clone, Copy, Debug)]
 struct End {
     body: usize,
     p: DVec3,
     n: DVec3,
+    across: DVec3,
+    along: Option<DVec3>,
 }
 
 /// The tipping modes of one equilibrium.
@@ -149,16 +156,22 @@ impl<'a> Modes<'a> {
             body: 0,
             p: DVec3::ZERO,
             n: DVec3::Z,
+            across: DVec3::Y,
+            along: None,
         }; ENDS];
         let mut count = 0;
         let mut sum = DVec3::ZERO;
         for (i, t) in model.tyres.iter().enumerate() {
             for e in 0..2 {
                 if eq.compression_m[i][e] > 0.0 && eq.end_loads_n[i][e] > 0.0 {
+                    let body = if model.joint.is_some() { t.body } else { 0 };
+                    let rot = frames.rot[body];
                     ends[count] = End {
-                        body: if model.joint.is_some() { t.body } else { 0 },
+                        body,
                         p: frames.world(t.body, t.ends_m[e]),
                         n: eq.end_normals[i][e],
+                        across: rot * t.lateral,
+                        along: (t.wheels == super::model::Wheels::Braked).then(|| rot * t.forward),
                     };
                     sum += eq.end_normals[i][e] * eq.end_loads_n[i][e];
                     count += 1;
@@ -391,7 +404,8 @@ impl<'a> Modes<'a> {
     }
 
     /// True when every loaded end but `kept` lifts or stays under the
-    /// motion `vel` (and at least one lifts).
+    /// motion `vel` (and at least one lifts), and one that stays does not
+    /// slide across its wheel (nor along a braked one).
     fn lifts(&self, vel: impl Fn(usize, DVec3) -> DVec3, kept: &[usize]) -> bool {
         let tol = STILL * self.model.length_m;
         let mut any = false;
@@ -399,11 +413,18 @@ impl<'a> Modes<'a> {
             if kept.contains(&i) {
                 continue;
             }
-            let vn = end.n.dot(vel(end.body, end.p));
+            let v = vel(end.body, end.p);
+            let vn = end.n.dot(v);
             if vn < -tol {
                 return false;
             }
-            any |= vn > tol;
+            if vn > tol {
+                any = true;
+            } else if v.dot(end.across).abs() > SLIDE * self.model.length_m
+                || end.along.is_some_and(|a| v.dot(a).abs() > SLIDE * self.model.length_m)
+            {
+                return false;
+            }
         }
         any
     }

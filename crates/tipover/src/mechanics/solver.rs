@@ -27,14 +27,17 @@
 use glam::{DMat3, DVec3};
 
 use super::config::{angle_between, Config};
-use super::constraints::{add_reaction_jacobian, joint_row, tyre_rows, Conditions, Source};
+use super::constraints::{
+    add_force_jacobian, add_reaction_jacobian, joint_row, lateral_grips, tyre_rows, Conditions,
+    LateralGrip, Source,
+};
 use super::energy::{evaluate, EnergyError, Eval};
 use super::linalg::{
-    dot, eigenvalues_sym, is_positive_definite, lu_solve, mul, shifted_cholesky_solve,
+    dot, eigen_sym, eigenvalues_sym, is_positive_definite, lu_solve, mul, shifted_cholesky_solve,
     smallest_eigen, split,
     weighted_multipliers, Mat7, Vec7, MAX_ROWS, ZERO7, ZERO77,
 };
-use super::model::{Model, Rigidity};
+use super::model::{Model, Rigidity, Wheels};
 use crate::ground::Ground;
 
 /// Where the vehicle is and what holds it: what carries from one solve to
@@ -45,6 +48,8 @@ pub struct State {
     pub config: Config,
     /// Which contact ends hold tangentially (those that bore).
     pub(crate) active: [[bool; 2]; 4],
+    /// How far each tyre has given sideways since it took hold, m.
+    pub(crate) lateral_m: [f64; 4],
     /// -1 or +1 when the joint rests on its stop that way, else 0.
     pub(crate) stop: i8,
 }
@@ -55,6 +60,7 @@ impl State {
     pub const REFERENCE: State = State {
         config: Config::REFERENCE,
         active: [[true; 2]; 4],
+        lateral_m: [0.0; 4],
         stop: 0,
     };
 
@@ -164,6 +170,52 @@ const TRUST: f64 = 0.1;
 /// length it moves is rolling away, not tipping.
 pub(crate) const ROLL_TURN: f64 = 0.2;
 
+/// A reduced stiffness within this fraction of the weight over the length
+/// (N/m in scaled coordinates) is neutral, neither stable nor unstable: a
+/// motion the vehicle makes freely, as rolling wheels broadside to the fall
+/// line roll either way. The lateral grips' give (a spring, where the
+/// physics has a rigid grip) couples such a motion to the forces the grips
+/// carry, which turn with the wheels: a stiffness of -give W / l sin^2 of
+/// the tilt at most, an artefact of the give, which this bound (ten times
+/// it) keeps from reading as a fall.
+const NEUTRAL: f64 = 10.0 * super::constraints::LATERAL_GIVE;
+
+/// The force along the neutral motions of the reduced stiffness `sym` (the
+/// first `k` rows), within [`NEUTRAL`] of the weight (`w`) over the length
+/// (`l`) each, dropped from `r` where it is within [`NEUTRAL`] of the
+/// weight, and those motions' stiffness (in `sym` and `kr`) set to the
+/// neutral bound: a step then leaves them alone.
+fn drop_neutral(sym: &mut Mat7, kr: &mut Mat7, r: &mut Vec7, k: usize, w: f64, l: f64) {
+    let (vals, vecs) = eigen_sym(sym, k);
+    for (lam, v) in vals[..k].iter().zip(&vecs[..k]) {
+        if lam.abs() >= NEUTRAL * w / l {
+            continue;
+        }
+        let f = dot(v, r);
+        if f.abs() >= NEUTRAL * w {
+            continue;
+        }
+        let shift = NEUTRAL * w / l - lam;
+        for a in 0..k {
+            r[a] -= f * v[a];
+            for b in 0..k {
+                sym[a][b] += shift * v[a] * v[b];
+                kr[a][b] += shift * v[a] * v[b];
+            }
+        }
+    }
+}
+
+/// The smallest non-neutral eigenvalue of the reduced stiffness `sym` (the
+/// first `k` rows) over the weight `w`, 1/m; infinite when none is.
+fn stability_of(sym: &Mat7, k: usize, w: f64, l: f64) -> f64 {
+    eigenvalues_sym(sym, k)[..k]
+        .iter()
+        .copied()
+        .find(|x| x.abs() > NEUTRAL * w / l)
+        .map_or(f64::INFINITY, |x| x / w)
+}
+
 /// Where [`Solver::place`] holds the vehicle while it settles: its rear
 /// axle centre (the model frame's origin) on the line through `site_m`
 /// along `up`, and its x axis, seen along `up`, at `heading` (a unit
@@ -187,6 +239,8 @@ pub struct Solver<'a, G: ?Sized> {
     pub(crate) rigidity: Rigidity,
     held_joint_rad: Option<f64>,
     braked: bool,
+    /// Every wheel rolling: the vehicle may have a neutral motion.
+    free_rolling: bool,
     excursion_rad: f64,
     travel: f64,
     tol: f64,
@@ -215,6 +269,7 @@ struct Converged {
     ev: Eval,
     conds: Conditions,
     lambda: [f64; MAX_ROWS],
+    lateral: [Option<LateralGrip>; 4],
     stability: f64,
     iterations: usize,
 }
@@ -233,6 +288,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             },
             held_joint_rad: None,
             braked: false,
+            free_rolling: model.tyres.iter().all(|t| t.wheels == Wheels::Rolling),
             excursion_rad: MAX_EXCURSION_RAD,
             travel: MAX_TRAVEL,
             tol: FORCE_TOL,
@@ -265,6 +321,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     /// The same solver with every wheel held as if braked.
     pub fn braked(mut self) -> Self {
         self.braked = true;
+        self.free_rolling = false;
         self
     }
 
@@ -290,6 +347,23 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             .map(|e| e.energy_j)
     }
 
+    /// The energy at `state` moved by `d` (as [`Config::moved`]) together
+    /// with the tyres' lateral grips, springs stretched by the move: the
+    /// quantity each search descends, J. An equilibrium is its minimum
+    /// over the motions the hard conditions (braked and coupled wheels)
+    /// allow (for tests that perturb an equilibrium).
+    pub fn merit_j(&self, state: &State, d: [f64; 7], g: DVec3) -> Option<f64> {
+        let ev = self.eval(&state.config, g).ok()?;
+        let lat = self.lateral_at(&ev, state);
+        let e = self.energy_j(&state.config.moved(d), g)?;
+        let springs: f64 = lat
+            .iter()
+            .zip(state.lateral_m)
+            .filter_map(|(gr, s)| gr.as_ref().map(|gr| 0.5 * gr.k * (s + dot(&gr.row, &d)).powi(2)))
+            .sum();
+        Some(e + springs)
+    }
+
     /// The equilibrium under `g` reached from `state` under the tyres'
     /// conditions; `state` is left where the search stopped.
     pub fn solve(&self, state: &mut State, g: DVec3) -> Result<Equilibrium, EquilibriumError> {
@@ -309,6 +383,8 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         self.check_gravity(g)?;
         let start = state.config;
         self.search(state, g, Hold::Placed(placement), &start)?;
+        // The tyres take hold where the placement left them.
+        state.lateral_m = [0.0; 4];
         self.search(state, g, Hold::Tyres, &start)
     }
 
@@ -395,6 +471,11 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     changed = true;
                 }
             }
+            if !(state.active[i][0] || state.active[i][1]) {
+                // A tyre that lifted lets go: it takes hold afresh where it
+                // comes down.
+                state.lateral_m[i] = 0.0;
+            }
         }
         let Some(j) = &self.model.joint else {
             return changed;
@@ -422,6 +503,13 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             }
         }
         changed
+    }
+
+    /// The lateral grips in force at `ev`. They hold while a placement
+    /// does too: a placement's line and heading alone leave the vehicle free
+    /// to swing sideways about them (a free axle's end slides downhill).
+    fn lateral_at(&self, ev: &Eval, state: &State) -> [Option<LateralGrip>; 4] {
+        lateral_grips(self.model, ev, &state.active, self.rigidity)
     }
 
     /// Newton's method with the holding set fixed.
@@ -454,7 +542,25 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             });
             let nr = conds.rows.len();
             let sp = split(&rows[..nr], n);
-            let grad_s: Vec7 = core::array::from_fn(|i| ev.grad[i] / sc[i]);
+            // The tyres' lateral grips: stiff springs on the sideways
+            // velocity of their segments (their forces -k d).
+            let lat = self.lateral_at(&ev, state);
+            let mut grad_t = ev.grad;
+            let mut kt = ev.stiffness;
+            for (i, gr) in lat.iter().enumerate() {
+                let Some(gr) = gr else { continue };
+                let d = state.lateral_m[i];
+                let mut geo = ZERO77;
+                let pk = ev.frames.point_at(gr.body, gr.at);
+                add_force_jacobian(&mut geo, &ev.frames, &pk, gr.dir * (-gr.k * d), true);
+                for a in 0..n {
+                    grad_t[a] += gr.k * d * gr.row[a];
+                    for b in 0..n {
+                        kt[a][b] += gr.k * gr.row[a] * gr.row[b] - geo[a][b];
+                    }
+                }
+            }
+            let grad_s: Vec7 = core::array::from_fn(|i| grad_t[i] / sc[i]);
             let lambda = weighted_multipliers(&rows[..nr], &conds.weight[..nr], &grad_s, n);
             // The unbalanced force in the allowed motions, and for a
             // placement the conditions' values to drive to zero.
@@ -463,10 +569,9 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             for a in 0..k {
                 r[a] = -dot(&sp.null[a], &grad_s);
             }
-            let rmax = r[..k].iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let drift = place_drift(&conds);
-            // The tangent stiffness: the energy's, less the reactions'.
-            let mut kt = ev.stiffness;
+            // The tangent stiffness: the energy's and the grips', less the
+            // reactions'.
             let mut kl = ZERO77;
             add_reaction_jacobian(&mut kl, model, &ev, &conds, &lambda);
             for i in 0..n {
@@ -488,12 +593,24 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     sym[a][b] = 0.5 * (kr[a][b] + kr[b][a]);
                 }
             }
+            // Every wheel rolling: a motion may be neutral (broadside, the
+            // rolling itself). Where the force along it is within the
+            // grips' resolution it is not taken (its stiffness and force
+            // are the give's artefacts and rounding, the step along it
+            // arbitrary): the force is dropped from it and it gets the
+            // neutral stiffness. A larger one carries the vehicle off.
+            let unshifted = sym;
+            if self.free_rolling {
+                drop_neutral(&mut sym, &mut kr, &mut r, k, w, l);
+            }
+            let rmax = r[..k].iter().fold(0.0f64, |m, x| m.max(x.abs()));
             if rmax < self.tol * w && drift < 1e-12 * l {
-                let stability = eigenvalues_sym(&sym, k)[0] / w;
+                let stability = stability_of(&unshifted, k, w, l);
                 return Ok(Converged {
                     ev,
                     conds,
                     lambda,
+                    lateral: lat,
                     stability: if k == 0 { f64::INFINITY } else { stability },
                     iterations: *iterations,
                 });
@@ -510,11 +627,12 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 best = (rmax, *iterations);
             } else if *iterations - best.1 > 20 {
                 if rmax < ROUNDING_TOL * w {
-                    let stability = eigenvalues_sym(&sym, k)[0] / w;
+                    let stability = stability_of(&unshifted, k, w, l);
                     return Ok(Converged {
                         ev,
                         conds,
                         lambda,
+                        lateral: lat,
                         stability,
                         iterations: *iterations,
                     });
@@ -530,6 +648,11 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 let raw: Vec7 = core::array::from_fn(|i| step[i] / sc[i]);
                 let trial = state.config.stepped(&raw, model.joint.is_some());
                 ev = self.eval(&trial, g)?;
+                for (i, gr) in lat.iter().enumerate() {
+                    if let Some(gr) = gr {
+                        state.lateral_m[i] += dot(&gr.row, &raw);
+                    }
+                }
                 state.config = trial;
                 continue;
             }
@@ -546,7 +669,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 // far as the trust region lets it go.
                 let (mut y, _) = shifted_cholesky_solve(&sym, &r, k);
                 let (lowest, v) = smallest_eigen(&sym, k);
-                if lowest < 0.0 {
+                if lowest < -NEUTRAL * w / l {
                     let sign = if dot(&v, &r) >= 0.0 { 1.0 } else { -1.0 };
                     for a in 0..k {
                         y[a] += sign * TRUST * l * v[a];
@@ -568,25 +691,29 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 }
             }
             let mut raw: Vec7 = core::array::from_fn(|i| step[i] / sc[i]);
-            let slope = dot(&ev.grad, &raw);
+            let slope = dot(&grad_t, &raw);
             let curvature = dot(&step, &mul(&kt, &step, n));
             let t = kink_fraction(model, self.rigidity, &ev, &raw, slope, curvature);
+            #[cfg(feature = "std")]
+            if std::env::var_os("TIPOVER_DEBUG").is_some() { std::eprintln!("    t {t} norm {norm} slope {slope} curv {curvature} raw {raw:?}"); }
             if t < 1.0 {
                 for x in raw.iter_mut() {
                     *x *= t;
                 }
             }
-            ev = self.line_search(state, g, &ev, raw, slope * t)?;
+            ev = self.line_search(state, g, &ev, &lat, raw, slope * t)?;
             // A tyre that came down without holding: the pass ends so that
             // it takes hold (a contact that touches grips).
             if (0..4).any(|i| !(state.active[i][0] || state.active[i][1]) && ev.tyres[i].law.load_n() > 0.0) {
                 let neg: Vec7 = core::array::from_fn(|i| ev.grad[i] / sc[i]);
                 let conds = self.conditions(&ev, state, hold);
                 let lambda = weighted_multipliers(conds.rows.as_slice(), &conds.weight[..conds.rows.len()], &neg, n);
+                let lateral = self.lateral_at(&ev, state);
                 return Ok(Converged {
                     ev,
                     conds,
                     lambda,
+                    lateral,
                     stability: f64::NAN,
                     iterations: *iterations,
                 });
@@ -607,23 +734,41 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         state: &mut State,
         g: DVec3,
         ev: &Eval,
+        lat: &[Option<LateralGrip>; 4],
         mut step: Vec7,
         slope: f64,
     ) -> Result<Eval, EquilibriumError> {
         let joint = self.model.joint.is_some();
         let scale_j = self.weight_n(g) * self.model.length_m;
+        // The merit: the energy and the grips' springs.
+        let given = |step: &Vec7| -> [f64; 4] {
+            core::array::from_fn(|i| match &lat[i] {
+                Some(gr) => state.lateral_m[i] + dot(&gr.row, step),
+                None => 0.0,
+            })
+        };
+        let springs = |d: &[f64; 4]| -> f64 {
+            lat.iter()
+                .zip(d)
+                .map(|(gr, d)| gr.as_ref().map_or(0.0, |gr| 0.5 * gr.k * d * d))
+                .sum()
+        };
+        let merit0 = ev.energy_j + springs(&state.lateral_m);
         let mut last = None;
         let mut t = 1.0;
         for _ in 0..40 {
             let trial = state.config.stepped(&step, joint);
             match self.eval(&trial, g) {
                 Ok(e2) => {
-                    let slack = 1e-12 * (ev.energy_j.abs() + scale_j);
-                    if e2.energy_j <= ev.energy_j + 1e-4 * t * slope.min(0.0) + slack {
+                    let d = given(&step);
+                    let merit = e2.energy_j + springs(&d);
+                    let slack = 1e-12 * (merit0.abs() + scale_j);
+                    if merit <= merit0 + 1e-4 * t * slope.min(0.0) + slack {
                         state.config = trial;
+                        state.lateral_m = d;
                         return Ok(e2);
                     }
-                    last = Some((trial, e2));
+                    last = Some((trial, e2, d));
                 }
                 Err(EquilibriumError::OffGround) => return Err(EquilibriumError::OffGround),
                 Err(_) => {}
@@ -635,8 +780,9 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         }
         // Rounding hides the descent: take the shortest trial.
         match last {
-            Some((c, e)) => {
+            Some((c, e, d)) => {
                 state.config = c;
+                state.lateral_m = d;
                 Ok(e)
             }
             None => Err(EquilibriumError::NoNeighbour {
@@ -684,6 +830,11 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 }
                 Source::Joint(_) => joint_torque_nm = l,
                 Source::Place(_) => {}
+            }
+        }
+        for (i, gr) in done.lateral.iter().enumerate() {
+            if let Some(gr) = gr {
+                force[i] += gr.dir * (-gr.k * state.lateral_m[i]);
             }
         }
         let mut loads_n = [0.0; 4];

@@ -24,8 +24,8 @@
 //!   k (c^2 - onset c + onset^2 / 3) / 4), so that the law is twice
 //!   continuously differentiable and Newton's method does not rock a tyre
 //!   from end to end across a kink. The onset is [`ENDS_ONSET`] of the
-//!   tyre's static deflection: the springs' force is k (c - onset / 2) / 2
-//!   beyond it, the rigid limit within that much.
+//!   tyre's deflection under a quarter of the weight: the springs' force is
+//!   k (c - onset / 2) / 2 beyond it, the rigid limit within that much.
 
 /// Which law a tyre follows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,7 +77,7 @@ impl TyreState {
 }
 
 /// The `ends` law's springs take hold over this fraction of the tyre's
-/// static deflection.
+/// deflection under a quarter of the weight.
 pub const ENDS_ONSET: f64 = 0.01;
 
 /// The law `contact` for stiffness `k_n_m` at end compressions `c`; an

@@ -13,7 +13,9 @@ use tipover::ground::{Flat, HeightField};
 use tipover::support::overturn::static_overturn;
 use tipover::mechanics::placement::settle;
 use tipover::mechanics::continuation::overturn;
-use tipover::mechanics::{ContactSpec, EventKind, Model, OverturnError, Solver, Wheels};
+use tipover::mechanics::{
+    ContactSpec, EventKind, Model, OverturnError, Solver, TyreContact, Wheels,
+};
 use tipover::scenarios::tilt::{tilt, tilted_gravity, TiltError};
 use tipover::vehicle::{ConventionalSpec, PivotSpec, Vehicle};
 use tipover::STANDARD_GRAVITY_M_S2 as G;
@@ -188,37 +190,54 @@ fn level_ground_deflection_is_load_over_stiffness() {
 }
 
 /// As the tyres stiffen the overturn angle tends to the rigid one, and
-/// softer tyres tip earlier.
+/// softer tyres tip earlier. Each law has its own rate, from its physics:
+///
+/// - `ends`, two point springs at a tyre's edges: the vehicle tips when
+///   the centre of gravity passes over the loaded edge, which the springs'
+///   deflection (N / k) lowers: the gap falls as 1 / k.
+/// - `bed`, the stiffness spread across the tread: the vehicle rolls onto
+///   a triangle of contact whose length L = sqrt(2 N w / (k theta)) at a
+///   roll theta relative to the ground, with its centre of pressure L / 3
+///   in from the edge. The tilt holding the roll, alpha_rigid - theta -
+///   c / sqrt(theta), peaks (a fold) at theta ~ c^(2/3): the gap falls as
+///   k^(-1/3), a decade of stiffness taking it down by 10^(-1/3) = 0.46.
 #[test]
 fn springs_tend_to_the_rigid_answer() {
     let v = shipped("mazzetto2013-conventional.toml");
-    let rigid = continuation_tip(&v, &ContactSpec::braked(), FRAC_PI_2);
-    let mut last_gap = f64::INFINITY;
-    for k in [1e5, 1e6, 1e7, 1e8, 1e9] {
-        let c = ContactSpec {
-            stiffness_n_m: [Some(k); 4],
-            ..ContactSpec::braked()
-        };
-        let a = continuation_tip(&v, &c, FRAC_PI_2);
-        let gap = rigid - a;
-        assert!(
-            gap > -ANGLE_TOL,
-            "k {k}: {} above rigid {}",
-            deg(a),
-            deg(rigid)
-        );
-        assert!(gap < last_gap, "k {k}: gap {} not smaller", deg(gap));
-        last_gap = gap;
+    // The closed form, not the core's rigid contacts: those are springs
+    // too, a million times stiffer than the vehicle's size.
+    let rigid = static_overturn(&v.stance_straight(), FRAC_PI_2)
+        .unwrap()
+        .angle_rad;
+    for (law, rate) in [(TyreContact::Ends, 0.1), (TyreContact::Bed, 0.464)] {
+        let mut gaps = Vec::new();
+        for k in [1e5, 1e6, 1e7, 1e8, 1e9] {
+            let c = ContactSpec {
+                stiffness_n_m: [Some(k); 4],
+                tyre_contact: [law; 2],
+                ..ContactSpec::braked()
+            };
+            let gap = rigid - continuation_tip(&v, &c, FRAC_PI_2);
+            assert!(gap > -ANGLE_TOL, "{law:?} k {k}: {} above rigid", deg(-gap));
+            gaps.push(gap);
+        }
+        // The last two decades, where the asymptotic rate holds.
+        for w in gaps[2..].windows(2) {
+            let ratio = w[1] / w[0];
+            assert!(
+                (ratio - rate).abs() < 0.1 * rate,
+                "{law:?}: gaps {:?} deg, ratio {ratio} against {rate}",
+                gaps.iter().map(|g| deg(*g)).collect::<Vec<_>>()
+            );
+        }
     }
-    assert!(
-        last_gap < 0.005f64.to_radians(),
-        "k 1e9: {} deg from rigid",
-        deg(last_gap)
-    );
 }
 
-/// The equilibrium is a minimum of the potential energy: any small
-/// displacement of the pose or the joint raises it.
+/// The equilibrium is a minimum of the potential energy with the tyres'
+/// lateral grips (stiff springs): any small displacement the braked wheels
+/// allow raises it. Sinking, rolling about the rear axle's centre line and
+/// the joint move no contact forward; a pitch would (the braked rear wheels'
+/// reaction does work on it), so it is not among them.
 #[test]
 fn the_equilibrium_is_an_energy_minimum() {
     let (v, _) = with_pivot(0.45, Some(10.0));
@@ -229,15 +248,14 @@ fn the_equilibrium_is_an_energy_minimum() {
     let m = Model::new(&v, v.straight(), &contacts).unwrap();
     let solver = Solver::new(&m, &Flat);
     let g = tilted_gravity(DVec2::X, 1.2)(20f64.to_radians());
-    let eq = settle(&m, &Flat, DVec2::X, g).unwrap().0;
-    let e0 = solver.energy_j(&eq.state.config, g).unwrap();
-    // The motions the tyres' springs resist (the grips hold the others):
-    // sinking, rolling, pitching, and the joint.
-    for i in [2, 3, 4, 6] {
+    let (eq, state) = settle(&m, &Flat, DVec2::X, g).unwrap();
+    let e0 = solver.merit_j(&state, [0.0; 7], g).unwrap();
+    assert_eq!(state.config, eq.state.config);
+    for i in [2, 3, 6] {
         for sign in [1.0, -1.0] {
             let mut d = [0.0; 7];
             d[i] = sign * 1e-4;
-            let e = solver.energy_j(&eq.state.config.moved(d), g).unwrap();
+            let e = solver.merit_j(&state, d, g).unwrap();
             assert!(e > e0, "coordinate {i} by {}: {e} <= {e0}", d[i]);
         }
     }

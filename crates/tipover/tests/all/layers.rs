@@ -135,7 +135,7 @@ fn the_checker_sees_an_upward_import() {
     let f = dir.join("x.rs");
     std::fs::write(
         &f,
-        "//! [`crate::scenarios`] in a doc link is no import.\nuse crate::{geometry::math, support::stability::Support};\nfn f() { crate::monitor::Monitor::new(); }\n",
+        "//! [`crate::scenarios`] in a doc link is no import.\nuse crate::{geometry::math, measures::stability::Support};\nfn f() { crate::monitor::Monitor::new(); }\n",
     )
     .unwrap();
     let used = used_modules(&f);
