@@ -5,13 +5,13 @@
 //! path, bit for bit) and point by point on the statics core otherwise.
 
 use tipover::file::VehicleFile;
-use tipover::support::energy::EnergyMargin;
 use tipover::measures::loads::WheelLoads;
-use tipover::support::stability::{EdgeSide, SupportPhase};
-use tipover::support::stability::RollPart;
 use tipover::publication::paper_index::PaperSetup;
 use tipover::scenarios::batch::{BatchError, CircleBatch, PhiAxes, SlopeGravity};
 use tipover::scenarios::circle::{CircleError, CircleSetup, Motion};
+use tipover::support::energy::EnergyMargin;
+use tipover::support::stability::RollPart;
+use tipover::support::stability::{EdgeSide, SupportPhase};
 use tipover::vehicle::Steering;
 
 use crate::codes;

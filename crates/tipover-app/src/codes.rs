@@ -1,9 +1,9 @@
 //! Names of the categories in the outputs, and their small-integer codes
 //! (the Python package's `int8` arrays index these names; -1 is none).
 
-use tipover::support::stability::{EdgeSide, SupportPhase};
-use tipover::support::stability::RollPart;
 use tipover::monitor::Level;
+use tipover::support::stability::RollPart;
+use tipover::support::stability::{EdgeSide, SupportPhase};
 
 /// Edges of the support, by code.
 pub const EDGE_NAMES: [&str; 4] = ["left", "right", "front", "rear"];

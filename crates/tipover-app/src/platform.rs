@@ -5,8 +5,8 @@
 
 use tipover::file::VehicleFile;
 use tipover::mechanics::OverturnError;
-use tipover::scenarios::platform::{platform_test, step_at, PlatformStep, PlatformTestError};
-use tipover::scenarios::tilt::{TiltError, TiltResult};
+use tipover::scenarios::platform::{platform_test, step_at, PlatformTestError};
+use tipover::scenarios::tilt::{TiltError, TiltResult, TiltStep};
 
 use crate::error::{friction, Arg, RequestError};
 use crate::tilt::{event_rows, EventRow, Outcome};
@@ -111,7 +111,7 @@ pub struct PlatformRun {
     /// The plates, m (rl, rr, fl, fr).
     pub plates_m: [f64; 4],
     /// Every step of the continuation.
-    pub steps: Vec<PlatformStep>,
+    pub steps: Vec<TiltStep>,
     /// The rows at the tilts asked for, up to the end.
     pub rows: Vec<PlatformRow>,
     /// The events, in order.

@@ -4,9 +4,9 @@
 //! SI_roll per slope and the slope at which the circle first tips.
 
 use glam::DVec2;
-use tipover::support::stability::Stability;
 use tipover::publication::paper_index::PaperSetup;
 use tipover::scenarios::circle::CircleSetup;
+use tipover::support::stability::Stability;
 use tipover::vehicle::stance::Stance;
 use tipover::vehicle::Vehicle;
 

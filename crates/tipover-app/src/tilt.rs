@@ -4,11 +4,11 @@
 
 use rayon::prelude::*;
 use tipover::file::VehicleFile;
-use tipover::support::overturn::{map_minima, MapMinima, Overturn};
-use tipover::support::stability::{EdgeSide, StabilityError};
-use tipover::support::stability::RollPart;
 use tipover::mechanics::{Event, EventKind, Model, OverturnError};
 use tipover::scenarios::tilt::{tilt, TiltError};
+use tipover::support::overturn::{map_minima, MapMinima, Overturn};
+use tipover::support::stability::RollPart;
+use tipover::support::stability::{EdgeSide, StabilityError};
 
 use crate::codes::TYRE_NAMES;
 use crate::error::{friction, Arg, RequestError};

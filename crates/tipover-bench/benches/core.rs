@@ -5,8 +5,8 @@
 use divan::black_box;
 use glam::{DVec2, DVec3};
 use tipover::ground::HeightField;
-use tipover::mechanics::modes::Modes;
 use tipover::mechanics::equilibrium::State;
+use tipover::mechanics::modes::Modes;
 use tipover::mechanics::{ContactSpec, Model, Solver};
 use tipover::scenarios::tilt::tilt;
 

@@ -18,9 +18,9 @@
 
 use glam::{DQuat, DVec3, EulerRot};
 
-use tipover::support::stability::{StabilityError, Support};
 use tipover::monitor::{IndexReading, Sample, SensorMounting, Tilt};
 use tipover::scenarios::circle::{CircleError, CircleSetup};
+use tipover::support::stability::{StabilityError, Support};
 use tipover::vehicle::stance::Pose;
 use tipover::vehicle::{KinematicsError, Steering, Vehicle};
 use tipover::STANDARD_GRAVITY_M_S2;

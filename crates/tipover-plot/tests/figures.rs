@@ -7,8 +7,8 @@
 
 use std::f64::consts::PI;
 
-use tipover::support::overturn::{map_minima, static_overturn};
 use tipover::scenarios::circle::CircleSetup;
+use tipover::support::overturn::{map_minima, static_overturn};
 use tipover::vehicle::Vehicle;
 use tipover_plot::{
     contour_lines, render_png, render_svg, CircleGrid, Heatmap, MapSeries, PhiCurves, PlotError,

@@ -321,7 +321,14 @@ impl Dem {
     /// stored height `rel_site` (a site's: heights relative to the site, so
     /// that the same terrain at any altitude gives the same numbers).
     /// `None` off the raster or where a node of the 4 x 4 block is nodata.
-    pub fn cubic_near(&self, col0: i64, row0: i64, dc: f64, dr: f64, rel_site: f64) -> Option<CubicCell> {
+    pub fn cubic_near(
+        &self,
+        col0: i64,
+        row0: i64,
+        dc: f64,
+        dr: f64,
+        rel_site: f64,
+    ) -> Option<CubicCell> {
         if !(dc.abs() < MAX_OFFSET_CELLS && dr.abs() < MAX_OFFSET_CELLS)
             || self.cols < 2
             || self.rows < 2

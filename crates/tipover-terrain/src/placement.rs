@@ -22,7 +22,9 @@ use glam::{DMat3, DVec2, DVec3};
 use tipover::measures::evaluator::{Evaluator, EvaluatorError};
 use tipover::measures::loads::WheelLoads;
 use tipover::mechanics::friction::{joint_held_by_friction, joint_moment_nm};
-use tipover::mechanics::{ContactSpec, Equilibrium, EquilibriumError, Modes, Placement as Hold, Rigidity, Solver, State};
+use tipover::mechanics::{
+    ContactSpec, Equilibrium, EquilibriumError, Modes, Placement as Hold, Rigidity, Solver, State,
+};
 use tipover::support::loads::rigid_loads;
 use tipover::support::stability::{EdgeSide, StabilityError};
 use tipover::vehicle::Vehicle;
@@ -306,11 +308,19 @@ fn place_inner(
         })?;
         let (roll_rad, pitch_rad) = attitude(frame.axes);
         let loads = if with_loads {
-            rigid_loads(ev.stance(), model.mass_kg(), g_local).ok().map(|r| {
-                let x = ev.stance().longitudinal;
-                let wheels = [model.tyres()[0].wheels, model.tyres()[2].wheels];
-                WheelLoads::rigid(&r, wheels, DVec3::new(x.x, x.y, 0.0), model.mass_kg(), g_local)
-            })
+            rigid_loads(ev.stance(), model.mass_kg(), g_local)
+                .ok()
+                .map(|r| {
+                    let x = ev.stance().longitudinal;
+                    let wheels = [model.tyres()[0].wheels, model.tyres()[2].wheels];
+                    WheelLoads::rigid(
+                        &r,
+                        wheels,
+                        DVec3::new(x.x, x.y, 0.0),
+                        model.mass_kg(),
+                        g_local,
+                    )
+                })
         } else {
             None
         };
@@ -349,7 +359,9 @@ fn place_inner(
         }),
     };
     let eq = solver.place(&hold, &mut state, g).map_err(|e| match e {
-        EquilibriumError::NoNeighbour { rolls_away, .. } => PlaceError::NoEquilibrium { rolls_away },
+        EquilibriumError::NoNeighbour { rolls_away, .. } => {
+            PlaceError::NoEquilibrium { rolls_away }
+        }
         EquilibriumError::Gravity => PlaceError::Gravity,
         EquilibriumError::OffGround => PlaceError::NoGround,
     })?;
@@ -386,7 +398,12 @@ fn place_inner(
 }
 
 /// True when a joint that friction can hold carries a moment at `eq`.
-fn held_there(model: &tipover::mechanics::Model, ground: &TerrainGround<'_>, eq: &Equilibrium, g: DVec3) -> bool {
+fn held_there(
+    model: &tipover::mechanics::Model,
+    ground: &TerrainGround<'_>,
+    eq: &Equilibrium,
+    g: DVec3,
+) -> bool {
     let w = model.mass_kg() * g.length();
     joint_moment_nm(model, ground, Rigidity::Uneven, eq, g)
         .is_some_and(|m| m.abs() > 1e-6 * w * model.length_m())

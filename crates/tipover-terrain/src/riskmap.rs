@@ -263,7 +263,14 @@ pub fn sample(
         .into_par_iter()
         .map(|k| {
             let mut warm = Warm::new(options);
-            evaluate_cell(dem, tv, (k % cols) * stride, (k / cols) * stride, options, &mut warm)
+            evaluate_cell(
+                dem,
+                tv,
+                (k % cols) * stride,
+                (k / cols) * stride,
+                options,
+                &mut warm,
+            )
         })
         .collect();
     (cols, rows, cells)

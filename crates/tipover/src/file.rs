@@ -143,8 +143,16 @@ pub fn parse_vehicle(text: &str) -> Result<VehicleFile, FileError> {
                 )?,
                 stiffness_n_m: stiffness,
                 tyre_contact: [
-                    tyre_contact(text, "rear_axle.tyre_contact", f.rear_axle.tyre_contact.as_ref())?,
-                    tyre_contact(text, "front_axle.tyre_contact", f.front_axle.tyre_contact.as_ref())?,
+                    tyre_contact(
+                        text,
+                        "rear_axle.tyre_contact",
+                        f.rear_axle.tyre_contact.as_ref(),
+                    )?,
+                    tyre_contact(
+                        text,
+                        "front_axle.tyre_contact",
+                        f.front_axle.tyre_contact.as_ref(),
+                    )?,
                 ],
             };
             finish(text, f.name, f.source, bare, &f.mass, &f.tank, contacts)

@@ -2,12 +2,12 @@
 //! and fault injection.
 
 use tipover::file::parse_vehicle;
-use tipover::support::overturn::static_overturn;
 use tipover::monitor::{
     Cause, Channel, Fault, Level, Monitor, MonitorConfig, Output, Reason, Sample, SensorMounting,
     SensorRange,
 };
 use tipover::scenarios::circle::CircleSetup;
+use tipover::support::overturn::static_overturn;
 use tipover::vehicle::Vehicle;
 use tipover::{DVec3, STANDARD_GRAVITY_M_S2};
 use tipover_imu_sim::{

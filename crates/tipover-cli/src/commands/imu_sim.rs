@@ -4,8 +4,8 @@
 use std::io::Write;
 
 use anyhow::{Context, Result};
-use tipover::support::overturn::static_overturn;
 use tipover::monitor::{IndexReading, SensorMounting};
+use tipover::support::overturn::static_overturn;
 use tipover::DVec3;
 use tipover_imu_sim::{BumpDrive, CircleDrive, Scenario, SensorModel, Side, TiltTable, Trace};
 

@@ -15,8 +15,8 @@ mod surfaces;
 
 pub use plane::{GroundError, GroundPlane};
 pub use surfaces::{
-    bicubic, catmull_rom,
-    Flat, HeightField, HeightFieldError, Obstacle, ObstacleShape, Platform, PlatformError,
+    bicubic, catmull_rom, Flat, HeightField, HeightFieldError, Obstacle, ObstacleShape, Platform,
+    PlatformError,
 };
 
 use glam::{DVec2, DVec3};

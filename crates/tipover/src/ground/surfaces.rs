@@ -96,7 +96,10 @@ impl Platform {
 
 impl Ground for Platform {
     fn surface(&self, xy: DVec2) -> Option<Surface> {
-        Some(Surface::planar(self.plates_m[self.quadrant(xy)], DVec2::ZERO))
+        Some(Surface::planar(
+            self.plates_m[self.quadrant(xy)],
+            DVec2::ZERO,
+        ))
     }
     /// Plates all of one height are a plane at that height.
     fn plane(&self) -> Option<Plane> {
@@ -327,7 +330,10 @@ impl<G: Ground> Obstacle<G> {
                 // Each factor 0.5 (1 + cos(pi u)) and its derivatives.
                 let (fx, fy) = (0.5 * (1.0 + cx), 0.5 * (1.0 + cy));
                 let (dfx, dfy) = (-0.5 * pi * sx / hx, -0.5 * pi * sy / hy);
-                let (ddfx, ddfy) = (-0.5 * pi * pi * cx / (hx * hx), -0.5 * pi * pi * cy / (hy * hy));
+                let (ddfx, ddfy) = (
+                    -0.5 * pi * pi * cx / (hx * hx),
+                    -0.5 * pi * pi * cy / (hy * hy),
+                );
                 let (d3x, d3y) = (
                     0.5 * pi * pi * pi * sx / (hx * hx * hx),
                     0.5 * pi * pi * pi * sy / (hy * hy * hy),
@@ -373,7 +379,11 @@ mod tests {
             .map(|k| q(2.0 * (k % n) as f64, 2.0 * (k / n) as f64))
             .collect();
         let f = HeightField::new(DVec2::ZERO, DVec2::splat(2.0), n, n, &h).unwrap();
-        for p in [DVec2::new(5.3, 6.7), DVec2::new(8.0, 8.0), DVec2::new(3.99, 10.01)] {
+        for p in [
+            DVec2::new(5.3, 6.7),
+            DVec2::new(8.0, 8.0),
+            DVec2::new(3.99, 10.01),
+        ] {
             let s = f.surface(p).unwrap();
             assert!((s.height_m - q(p.x, p.y)).abs() < 1e-12, "{p}");
             let g = DVec2::new(0.1 + 0.06 * p.x - 0.02 * p.y, -0.2 - 0.02 * p.x + 0.1 * p.y);

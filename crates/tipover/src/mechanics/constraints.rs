@@ -47,9 +47,6 @@ pub(crate) struct Conditions {
     pub(crate) rows: Rows,
     pub(crate) weight: [f64; MAX_ROWS],
     pub(crate) source: [Source; MAX_ROWS],
-    /// Rows at a tyre's centre of pressure (which moves along its segment
-    /// as the loads shift).
-    pub(crate) cop_row: [bool; MAX_ROWS],
 }
 
 impl Source {
@@ -68,7 +65,6 @@ impl Conditions {
         rows: Rows::EMPTY,
         weight: [0.0; MAX_ROWS],
         source: [Source::Joint(0.0); MAX_ROWS],
-        cop_row: [false; MAX_ROWS],
     };
 
     pub(crate) fn push(&mut self, row: Vec7, weight: f64, source: Source) {
@@ -110,8 +106,15 @@ pub(crate) fn tyre_rows(
         if wheels == Wheels::Braked {
             let at = ev.tyres[i].centre_of_pressure_m();
             let pk = f.point_at(t.body, at);
-            out.push(pk.along(fwd), load, Source::Tyre { tyre: i, dir: fwd, at });
-            out.cop_row[out.rows.len() - 1] = true;
+            out.push(
+                pk.along(fwd),
+                load,
+                Source::Tyre {
+                    tyre: i,
+                    dir: fwd,
+                    at,
+                },
+            );
         }
         fwd_row[i] = centre.along(fwd);
         fwd_at[i] = (fwd, centre.p);
@@ -157,7 +160,13 @@ pub(crate) fn joint_row() -> Vec7 {
 /// `k` += the derivative of the generalised force of the force `f` at the
 /// body point `pk` (the force turning with the body when `follower`, fixed
 /// in the world otherwise) in the coordinates.
-pub(crate) fn add_force_jacobian(k: &mut Mat7, fr: &Frames, pk: &PointKin, f: DVec3, follower: bool) {
+pub(crate) fn add_force_jacobian(
+    k: &mut Mat7,
+    fr: &Frames,
+    pk: &PointKin,
+    f: DVec3,
+    follower: bool,
+) {
     let r0 = pk.r0;
     let rf = r0.dot(f);
     // Translation rows: d F = eps_theta x F (+ eps_q A x F).
@@ -211,7 +220,13 @@ pub(crate) fn add_force_jacobian(k: &mut Mat7, fr: &Frames, pk: &PointKin, f: DV
 }
 
 /// `k` += the derivative of the reactions `lambda` of the conditions
-/// `conds` (their generalised force sum lambda_k row_k, at fixed lambda).
+/// `conds` (their generalised force sum lambda_k row_k, at fixed lambda
+/// and fixed points of application). A braked tyre's row sits at its
+/// centre of pressure, which a stiff tyre moves across its segment with a
+/// turn of nanoradians: that shift's term (the reaction times the centre's
+/// sensitivity) would dominate the stiffness with nothing physical behind
+/// it, so it is left out, and Newton's method converges linearly there
+/// rather than wander.
 pub(crate) fn add_reaction_jacobian(
     k: &mut Mat7,
     model: &Model,
@@ -220,7 +235,7 @@ pub(crate) fn add_reaction_jacobian(
     lambda: &[f64; MAX_ROWS],
 ) {
     let fr = &ev.frames;
-    for (idx, (c, &l)) in conds.source[..conds.rows.len()].iter().zip(lambda).enumerate() {
+    for (c, &l) in conds.source[..conds.rows.len()].iter().zip(lambda) {
         if l == 0.0 {
             continue;
         }
@@ -228,9 +243,6 @@ pub(crate) fn add_reaction_jacobian(
             Source::Tyre { tyre, dir, at } => {
                 let pk = fr.point_at(model.tyres[tyre].body, at);
                 add_force_jacobian(k, fr, &pk, dir * l, true);
-                if conds.cop_row[idx] {
-                    add_cop_jacobian(k, fr, ev, tyre, &pk, dir * l);
-                }
             }
             Source::Differential { axle, dirs, at } => {
                 for s in 0..2 {
@@ -239,45 +251,6 @@ pub(crate) fn add_reaction_jacobian(
                 }
             }
             Source::Joint(_) | Source::Place(_) => {}
-        }
-    }
-}
-
-/// `k` += the derivative of the generalised force of the force `f` at tyre
-/// `tyre`'s centre of pressure `pk` from the centre of pressure's own
-/// shift along the segment as the loads change.
-fn add_cop_jacobian(k: &mut Mat7, fr: &Frames, ev: &Eval, tyre: usize, pk: &PointKin, f: DVec3) {
-    let t = &ev.tyres[tyre];
-    let [f0, f1] = t.law.force_n;
-    let sum = f0 + f1;
-    if !(sum > 0.0) {
-        return;
-    }
-    // The fraction (f1 - f0) / (2 (f0 + f1)) and its gradient.
-    let kk = t.law.stiffness_n_m;
-    let mut df = [ZERO7; 2];
-    for a in 0..2 {
-        for i in 0..fr.n {
-            df[a][i] = kk[a][0] * t.ends[0].grad[i] + kk[a][1] * t.ends[1].grad[i];
-        }
-    }
-    let span = t.ends[1].p - t.ends[0].p;
-    // The moment and the joint's force of a shift of the point along the
-    // segment, per unit of the fraction.
-    let m = span.cross(f);
-    let q = if pk.body == 1 && fr.n == 7 {
-        fr.axis.cross(span).dot(f)
-    } else {
-        0.0
-    };
-    for j in 0..fr.n {
-        let dfrac = ((df[1][j] - df[0][j]) * sum - (f1 - f0) * (df[0][j] + df[1][j]))
-            / (2.0 * sum * sum);
-        k[3][j] += m.x * dfrac;
-        k[4][j] += m.y * dfrac;
-        k[5][j] += m.z * dfrac;
-        if fr.n == 7 {
-            k[6][j] += q * dfrac;
         }
     }
 }
@@ -335,7 +308,9 @@ mod tests {
     use glam::DMat3;
 
     fn pivot() -> Model {
-        use crate::vehicle::{AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, PivotSpec, Vehicle};
+        use crate::vehicle::{
+            AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, PivotSpec, Vehicle,
+        };
         let v = Vehicle::conventional(ConventionalSpec {
             mass_kg: 950.0,
             wheelbase_m: 1.2,
@@ -381,7 +356,11 @@ mod tests {
                 let q_of = |c: &Config| {
                     let fr = Frames::new(&model, c);
                     let pk = fr.point(body, p_model);
-                    let f = if follower { fr.rot[pk.body] * f_model } else { f_model };
+                    let f = if follower {
+                        fr.rot[pk.body] * f_model
+                    } else {
+                        f_model
+                    };
                     (pk.along(f), fr, pk, f)
                 };
                 let (_, fr, pk, f) = q_of(&c);

@@ -136,7 +136,15 @@ impl Overturn {
             .find(|e| pred(e.kind))
     }
 
-    fn push(&mut self, e: Event) {
+    /// No events yet.
+    pub(crate) const EMPTY: Overturn = Overturn {
+        events: [None; MAX_EVENTS],
+        count: 0,
+        tip: None,
+        rolls_away: false,
+    };
+
+    pub(crate) fn push(&mut self, e: Event) {
         if self.count < MAX_EVENTS {
             self.events[self.count] = Some(e);
             self.count += 1;
@@ -277,14 +285,20 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
         match w {
             Watch::Load(i) => p.eq.radial_n[i],
             Watch::Stop => {
-                let stop = self.model.joint.and_then(|j| j.stop_rad).unwrap_or(f64::INFINITY);
+                let stop = self
+                    .model
+                    .joint
+                    .and_then(|j| j.stop_rad)
+                    .unwrap_or(f64::INFINITY);
                 if p.eq.at_stop != 0 {
                     0.0
                 } else {
                     stop - p.eq.joint_rad.abs()
                 }
             }
-            Watch::Slide(mu) => mu - friction_demand(self.model, &p.eq, self.path.gravity_m_s2(p.a)),
+            Watch::Slide(mu) => {
+                mu - friction_demand(self.model, &p.eq, self.path.gravity_m_s2(p.a))
+            }
             Watch::Margin => p.tip_margin_rad,
             Watch::Stiffness => p.eq.stability * p.eq.stability.abs(),
         }
@@ -303,7 +317,13 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
     /// has, or where there is no equilibrium: `None`), with `prev` a point
     /// before `lo` for the secant when `hi` has no value: the tilt and the
     /// last point before it.
-    fn find(&self, w: Watch, mut lo: Point, mut prev: Option<Point>, hi: (f64, Option<Point>)) -> (f64, Point) {
+    fn find(
+        &self,
+        w: Watch,
+        mut lo: Point,
+        mut prev: Option<Point>,
+        hi: (f64, Option<Point>),
+    ) -> (f64, Point) {
         let (mut ha, mut hv) = (hi.0, hi.1.map(|p| self.value(w, &p)));
         let mut lv = self.value(w, &lo);
         // Illinois: a side kept twice has its value halved.
@@ -403,24 +423,28 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
     }
 
     /// Raise the tilt from `level`.
-    fn run(&self, level: Point, mut on_step: impl FnMut(f64, &Equilibrium)) -> Result<Overturn, OverturnError> {
-        let mut out = Overturn {
-            events: [None; MAX_EVENTS],
-            count: 0,
-            tip: None,
-            rolls_away: false,
-        };
+    fn run(
+        &self,
+        level: Point,
+        mut on_step: impl FnMut(f64, &Equilibrium),
+    ) -> Result<Overturn, OverturnError> {
+        let mut out = Overturn::EMPTY;
         on_step(0.0, &level.eq);
         let (mut lo, mut prev) = (level, None::<Point>);
         let mut step = TILT_STEP_RAD;
-        let mut slid = self.friction.is_some_and(|mu| self.value(Watch::Slide(mu), &level) <= 0.0);
+        let mut slid = self
+            .friction
+            .is_some_and(|mu| self.value(Watch::Slide(mu), &level) <= 0.0);
         loop {
             if lo.a >= MAX_TILT_RAD {
                 return Ok(out);
             }
             let a = (lo.a + step).min(MAX_TILT_RAD);
             match self.step(&lo, a) {
-                Ok(p) if moved(self.model, &lo.eq, &p.eq) > MOTION_PER_STEP_RAD && step > MIN_STEP_RAD => {
+                Ok(p)
+                    if moved(self.model, &lo.eq, &p.eq) > MOTION_PER_STEP_RAD
+                        && step > MIN_STEP_RAD =>
+                {
                     step *= 0.5;
                 }
                 Ok(p) => {
@@ -477,7 +501,10 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
                         step = TILT_STEP_RAD;
                         continue;
                     }
-                    if let EquilibriumError::NoNeighbour { rolls_away: true, .. } = e {
+                    if let EquilibriumError::NoNeighbour {
+                        rolls_away: true, ..
+                    } = e
+                    {
                         out.push(self.event(EventKind::RollsAway, lo.a, &lo, None));
                         return Ok(out);
                     }
@@ -580,7 +607,11 @@ pub fn overturn<G: Ground + ?Sized>(
     let g0 = path.gravity_m_s2(0.0);
     let mut state = super::placement::set_down(model, ground);
     let level = solver
-        .place(&super::placement::at_origin(model, ground, &state), &mut state, g0)
+        .place(
+            &super::placement::at_origin(model, ground, &state),
+            &mut state,
+            g0,
+        )
         .map_err(OverturnError::Level)?;
     let follow = Follow {
         model,

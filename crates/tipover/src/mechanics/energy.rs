@@ -80,7 +80,6 @@ impl TyreEval {
         let (a, b) = (self.ends[0].p, self.ends[1].p);
         (a + b) * 0.5 + (b - a) * f
     }
-
 }
 
 /// The energy and its derivatives at a configuration.
@@ -162,11 +161,13 @@ impl Acc {
         }
         self.second_variation(c, a, k.r0, k.r1, k.body == 1);
     }
-
 }
 
 /// The ground under a point: height, gradient, curvature.
-fn surface<G: Ground + ?Sized>(ground: &G, p: DVec3) -> Result<crate::ground::Surface, EnergyError> {
+fn surface<G: Ground + ?Sized>(
+    ground: &G,
+    p: DVec3,
+) -> Result<crate::ground::Surface, EnergyError> {
     ground
         .surface(DVec2::new(p.x, p.y))
         .ok_or(EnergyError::OffGround)
@@ -267,7 +268,11 @@ fn add_end_hessian(acc: &mut Acc, c: f64, j: &EndJets, z: &DirKin) {
         // The curvature's change: (s / D) T[z].
         let [t3, t2, t1, t0] = j.third;
         let (zx_, zy_) = (z.v.x, z.v.y);
-        let (txx, txy, tyy) = (t3 * zx_ + t2 * zy_, t2 * zx_ + t1 * zy_, t1 * zx_ + t0 * zy_);
+        let (txx, txy, tyy) = (
+            t3 * zx_ + t2 * zy_,
+            t2 * zx_ + t1 * zy_,
+            t1 * zx_ + t0 * zy_,
+        );
         acc.outer(c * s * id * txx, &px);
         acc.sym(c * s * id * txy, &px, &py);
         acc.outer(c * s * id * tyy, &py);
@@ -325,7 +330,12 @@ pub(crate) fn evaluate<G: Ground + ?Sized>(
         let pre = t.preload_m(rigidity);
         let (e0, j0) = end_eval(ground, &frames, t.body, t.ends_m[0], &z, pre)?;
         let (e1, j1) = end_eval(ground, &frames, t.body, t.ends_m[1], &z, pre)?;
-        let law = tyre_state(t.law, t.stiffness_n_m(rigidity), [e0.c, e1.c], t.onset_m[rigidity as usize]);
+        let law = tyre_state(
+            t.law,
+            t.stiffness_n_m(rigidity),
+            [e0.c, e1.c],
+            t.onset_m[rigidity as usize],
+        );
         tyres[i] = TyreEval {
             ends: [e0, e1],
             law,
@@ -387,9 +397,7 @@ mod tests {
     use super::*;
     use crate::ground::{Flat, HeightField};
     use crate::mechanics::ContactSpec;
-    use crate::vehicle::{
-        AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, PivotSpec, Vehicle,
-    };
+    use crate::vehicle::{AxleSpec, CgSpec, ConventionalSpec, FrontAxleSpec, PivotSpec, Vehicle};
 
     fn pivot_tractor(k: Option<f64>) -> Model {
         let v = Vehicle::conventional(ConventionalSpec {
@@ -459,9 +467,11 @@ mod tests {
             for j in 0..7 {
                 let mut d = ZERO7;
                 d[j] = step;
-                let up = evaluate(&model, ground, Rigidity::Plane, &c.stepped(&d, true), g).unwrap();
+                let up =
+                    evaluate(&model, ground, Rigidity::Plane, &c.stepped(&d, true), g).unwrap();
                 d[j] = -step;
-                let dn = evaluate(&model, ground, Rigidity::Plane, &c.stepped(&d, true), g).unwrap();
+                let dn =
+                    evaluate(&model, ground, Rigidity::Plane, &c.stepped(&d, true), g).unwrap();
                 let fd = (up.energy_j - dn.energy_j) / (2.0 * step);
                 assert!(
                     (fd - e.grad[j]).abs() < 1e-5 * (1.0 + e.grad[j].abs()),
@@ -473,7 +483,8 @@ mod tests {
                     let scale = 1.0 + e.stiffness[i][j].abs();
                     assert!(
                         (fd - e.stiffness[i][j]).abs() < 1e-5 * scale,
-                        "plane {} stiffness {i} {j}: {fd} {}", ground.plane().is_some(),
+                        "plane {} stiffness {i} {j}: {fd} {}",
+                        ground.plane().is_some(),
                         e.stiffness[i][j]
                     );
                 }

@@ -143,7 +143,11 @@ pub(crate) fn shifted_cholesky_solve(a: &Mat7, b: &Vec7, n: usize) -> (Vec7, f64
         least = least.min(a[i][i]);
     }
     let diag = diag.max(f64::MIN_POSITIVE);
-    let mut tau = if least > 0.0 { 0.0 } else { 1e-3 * diag - least };
+    let mut tau = if least > 0.0 {
+        0.0
+    } else {
+        1e-3 * diag - least
+    };
     for _ in 0..80 {
         let mut m = *a;
         for (i, row) in m.iter_mut().enumerate().take(n) {

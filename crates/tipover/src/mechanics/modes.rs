@@ -254,7 +254,9 @@ impl<'a> Modes<'a> {
         // Insertion sort by (x, y): at most eight.
         for i in 1..n {
             let mut j = i;
-            while j > 0 && key(idx[j]).partial_cmp(&key(idx[j - 1])) == Some(core::cmp::Ordering::Less) {
+            while j > 0
+                && key(idx[j]).partial_cmp(&key(idx[j - 1])) == Some(core::cmp::Ordering::Less)
+            {
                 idx.swap(j, j - 1);
                 j -= 1;
             }
@@ -421,7 +423,9 @@ impl<'a> Modes<'a> {
             if vn > tol {
                 any = true;
             } else if v.dot(end.across).abs() > SLIDE * self.model.length_m
-                || end.along.is_some_and(|a| v.dot(a).abs() > SLIDE * self.model.length_m)
+                || end
+                    .along
+                    .is_some_and(|a| v.dot(a).abs() > SLIDE * self.model.length_m)
             {
                 return false;
             }

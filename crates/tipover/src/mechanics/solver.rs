@@ -34,8 +34,7 @@ use super::constraints::{
 use super::energy::{evaluate, EnergyError, Eval};
 use super::linalg::{
     dot, eigen_sym, eigenvalues_sym, is_positive_definite, lu_solve, mul, shifted_cholesky_solve,
-    smallest_eigen, split,
-    weighted_multipliers, Mat7, Vec7, MAX_ROWS, ZERO7, ZERO77,
+    smallest_eigen, split, weighted_multipliers, Mat7, Vec7, MAX_ROWS, ZERO7, ZERO77,
 };
 use super::model::{Model, Rigidity, Wheels};
 use crate::ground::Ground;
@@ -359,7 +358,10 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         let springs: f64 = lat
             .iter()
             .zip(state.lateral_m)
-            .filter_map(|(gr, s)| gr.as_ref().map(|gr| 0.5 * gr.k * (s + dot(&gr.row, &d)).powi(2)))
+            .filter_map(|(gr, s)| {
+                gr.as_ref()
+                    .map(|gr| 0.5 * gr.k * (s + dot(&gr.row, &d)).powi(2))
+            })
             .sum();
         Some(e + springs)
     }
@@ -383,8 +385,8 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         self.check_gravity(g)?;
         let start = state.config;
         self.search(state, g, Hold::Placed(placement), &start)?;
-        // The tyres take hold where the placement left them.
-        state.lateral_m = [0.0; 4];
+        // The tyres keep the hold they took while placed: what the
+        // placement carried besides passes to them.
         self.search(state, g, Hold::Tyres, &start)
     }
 
@@ -695,7 +697,9 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             let curvature = dot(&step, &mul(&kt, &step, n));
             let t = kink_fraction(model, self.rigidity, &ev, &raw, slope, curvature);
             #[cfg(feature = "std")]
-            if std::env::var_os("TIPOVER_DEBUG").is_some() { std::eprintln!("    t {t} norm {norm} slope {slope} curv {curvature} raw {raw:?}"); }
+            if std::env::var_os("TIPOVER_DEBUG").is_some() {
+                std::eprintln!("    t {t} norm {norm} slope {slope} curv {curvature} raw {raw:?}");
+            }
             if t < 1.0 {
                 for x in raw.iter_mut() {
                     *x *= t;
@@ -704,10 +708,17 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             ev = self.line_search(state, g, &ev, &lat, raw, slope * t)?;
             // A tyre that came down without holding: the pass ends so that
             // it takes hold (a contact that touches grips).
-            if (0..4).any(|i| !(state.active[i][0] || state.active[i][1]) && ev.tyres[i].law.load_n() > 0.0) {
+            if (0..4).any(|i| {
+                !(state.active[i][0] || state.active[i][1]) && ev.tyres[i].law.load_n() > 0.0
+            }) {
                 let neg: Vec7 = core::array::from_fn(|i| ev.grad[i] / sc[i]);
                 let conds = self.conditions(&ev, state, hold);
-                let lambda = weighted_multipliers(conds.rows.as_slice(), &conds.weight[..conds.rows.len()], &neg, n);
+                let lambda = weighted_multipliers(
+                    conds.rows.as_slice(),
+                    &conds.weight[..conds.rows.len()],
+                    &neg,
+                    n,
+                );
                 let lateral = self.lateral_at(&ev, state);
                 return Ok(Converged {
                     ev,
@@ -720,7 +731,10 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             }
             let turned = self.turned(start, &state.config);
             let travel = (state.config.position_m - start.position_m).length() / l;
-            if turned[0] > self.excursion_rad || turned[1] > self.excursion_rad || travel > self.travel {
+            if turned[0] > self.excursion_rad
+                || turned[1] > self.excursion_rad
+                || travel > self.travel
+            {
                 return Err(self.ran_off(state, start));
             }
         }
@@ -820,7 +834,10 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         // normals) and its tangential conditions' reactions.
         let mut force: [DVec3; 4] = core::array::from_fn(|i| ev.tyres[i].normal_force_n());
         let mut joint_torque_nm = 0.0;
-        for (k, src) in done.conds.source[..done.conds.rows.len()].iter().enumerate() {
+        for (k, src) in done.conds.source[..done.conds.rows.len()]
+            .iter()
+            .enumerate()
+        {
             let l = done.lambda[k];
             match *src {
                 Source::Tyre { tyre, dir, .. } => force[tyre] += dir * l,
@@ -990,7 +1007,14 @@ fn add_drift_correction(
 /// coming down): the energy along the step is then piecewise quadratic in
 /// the ends' compressions, and its least is found exactly (the model's
 /// quadratic elsewhere); 1 when no end crosses.
-fn kink_fraction(model: &Model, rigidity: Rigidity, ev: &Eval, raw: &Vec7, slope: f64, curvature: f64) -> f64 {
+fn kink_fraction(
+    model: &Model,
+    rigidity: Rigidity,
+    ev: &Eval,
+    raw: &Vec7,
+    slope: f64,
+    curvature: f64,
+) -> f64 {
     let mut brk = [(0.0f64, 0.0f64, 0.0f64); 8];
     let mut nb = 0;
     let (mut g0, mut q0) = (slope, curvature);

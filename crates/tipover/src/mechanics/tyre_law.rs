@@ -100,7 +100,11 @@ fn ends(k: f64, c: [f64; 2], onset: f64) -> TyreState {
         let (phi, d1, d2) = if x < onset {
             (x * x * x / (3.0 * onset), x * x / onset, 2.0 * x / onset)
         } else {
-            (x * x - onset * x + onset * onset / 3.0, 2.0 * x - onset, 2.0)
+            (
+                x * x - onset * x + onset * onset / 3.0,
+                2.0 * x - onset,
+                2.0,
+            )
         };
         s.energy_j += q * phi;
         s.force_n[e] = q * d1;
@@ -195,7 +199,11 @@ mod tests {
             let s = bed(k, c);
             let (e, f, m) = bed_by_elements(k, c);
             let scale = k * 0.03 * 0.03;
-            assert!((s.energy_j - e).abs() < 1e-6 * scale, "{c:?}: {} {e}", s.energy_j);
+            assert!(
+                (s.energy_j - e).abs() < 1e-6 * scale,
+                "{c:?}: {} {e}",
+                s.energy_j
+            );
             assert!((s.load_n() - f).abs() < 1e-6 * k * 0.03, "{c:?}");
             // The centre of pressure: moment over force.
             if f > 0.0 {

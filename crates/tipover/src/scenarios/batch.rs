@@ -29,9 +29,9 @@ use glam::{DVec2, DVec3};
 use crate::geometry::math::atan2;
 use crate::geometry::support_polygon::MAX_VERTICES;
 use crate::ground::GroundPlane;
+use crate::scenarios::circle::{CircleError, CircleSetup, Motion};
 use crate::support::overturn::{support_overturn, Overturn};
 use crate::support::stability::{margin_vectors, EdgeSide, StabilityError, Support};
-use crate::scenarios::circle::{CircleError, CircleSetup, Motion};
 use crate::vehicle::KinematicsError;
 
 /// Why a batch cannot be set up or run.

@@ -10,11 +10,11 @@ use crate::geometry::math::{cos, sin};
 use crate::ground::{GroundError, GroundPlane};
 use glam::DVec3;
 
-use crate::support::energy::EnergyMargin;
 use crate::measures::evaluator::{Evaluator, EvaluatorError};
 use crate::measures::loads::{LoadError, WheelLoads};
-use crate::support::stability::{Stability, StabilityError, Support};
 use crate::mechanics::ContactSpec;
+use crate::support::energy::EnergyMargin;
+use crate::support::stability::{Stability, StabilityError, Support};
 use crate::vehicle::stance::{Frame2, Pose, Stance};
 use crate::vehicle::{KinematicsError, Steered, Steering, Vehicle};
 

@@ -5,4 +5,5 @@
 pub mod batch;
 pub mod circle;
 pub mod platform;
+pub(crate) mod rigid_tilt;
 pub mod tilt;

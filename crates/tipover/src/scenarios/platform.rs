@@ -7,34 +7,10 @@
 
 use glam::DVec2;
 
-use super::tilt::{tilt_on, TiltError, TiltResult};
+use super::tilt::{tilt_on, TiltError, TiltResult, TiltStep};
 use crate::ground::{Platform, PlatformError};
-use crate::mechanics::{ContactSpec, Equilibrium};
+use crate::mechanics::ContactSpec;
 use crate::vehicle::Vehicle;
-
-/// One step of the test.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PlatformStep {
-    /// Tilt of the deck, rad.
-    pub tilt_rad: f64,
-    /// Normal loads, N: rear left, rear right, front left, front right.
-    pub loads_n: [f64; 4],
-    /// Joint angle, rad.
-    pub joint_rad: f64,
-    /// Which tyres have lifted.
-    pub lifted: [bool; 4],
-}
-
-impl PlatformStep {
-    fn of(tilt_rad: f64, e: &Equilibrium) -> Self {
-        Self {
-            tilt_rad,
-            loads_n: e.loads_n,
-            joint_rad: e.joint_rad,
-            lifted: e.lifted,
-        }
-    }
-}
 
 /// Why a platform test cannot be run.
 #[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
@@ -52,7 +28,7 @@ pub enum PlatformTestError {
 /// angle interpolated linearly between the two steps around it (the lifted
 /// tyres of the later one). `None` beyond the last step (past the overturn).
 /// `tipover platform` and the Python package print these.
-pub fn step_at(steps: &[PlatformStep], tilt_rad: f64) -> Option<PlatformStep> {
+pub fn step_at(steps: &[TiltStep], tilt_rad: f64) -> Option<TiltStep> {
     let a = tilt_rad;
     let k = steps.iter().position(|s| s.tilt_rad >= a - 1e-12)?;
     Some(if k == 0 || (steps[k].tilt_rad - a).abs() < 1e-12 {
@@ -60,7 +36,7 @@ pub fn step_at(steps: &[PlatformStep], tilt_rad: f64) -> Option<PlatformStep> {
     } else {
         let (p, q) = (steps[k - 1], steps[k]);
         let f = (a - p.tilt_rad) / (q.tilt_rad - p.tilt_rad);
-        PlatformStep {
+        TiltStep {
             tilt_rad: a,
             loads_n: core::array::from_fn(|i| p.loads_n[i] + f * (q.loads_n[i] - p.loads_n[i])),
             joint_rad: p.joint_rad + f * (q.joint_rad - p.joint_rad),
@@ -78,7 +54,7 @@ pub fn platform_test(
     rotation_from_uphill_rad: f64,
     plates_m: [f64; 4],
     friction: Option<f64>,
-    mut on_step: impl FnMut(PlatformStep),
+    on_step: impl FnMut(TiltStep),
 ) -> Result<TiltResult, PlatformTestError> {
     let centre = vehicle_centre(vehicle);
     let deck = Platform::new(centre, DVec2::X, plates_m)?;
@@ -88,7 +64,7 @@ pub fn platform_test(
         &deck,
         rotation_from_uphill_rad,
         friction,
-        |a, e| on_step(PlatformStep::of(a, e)),
+        on_step,
     )?)
 }
 

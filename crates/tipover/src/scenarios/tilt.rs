@@ -6,10 +6,11 @@
 //! anticlockwise seen from above: 0 nose uphill, 90 degrees left side
 //! downhill.
 //!
-//! For a single rigid body on rigid contacts the tip is where the
-//! projection of the centre of gravity reaches an edge of the support
-//! polygon, in closed form ([`crate::support::overturn::static_overturn`]); the
-//! continuation finds it too, and the closed form is what is reported.
+//! For a single rigid body on rigid contacts on a level plane everything has
+//! a closed form ([`super::rigid_tilt`]): the loads, the lifts, the tip
+//! where the projection of the centre of gravity reaches an edge of the
+//! support polygon. The continuation finds the same tip (a test holds them
+//! together); the closed form is what is reported.
 
 use glam::{DVec2, DVec3};
 
@@ -62,16 +63,42 @@ pub enum TiltError {
     NotFinite,
 }
 
+/// One step of a rising tilt: the loads and the joint there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TiltStep {
+    /// Tilt, rad.
+    pub tilt_rad: f64,
+    /// Normal loads, N: rear left, rear right, front left, front right.
+    pub loads_n: [f64; 4],
+    /// Joint angle, rad.
+    pub joint_rad: f64,
+    /// Which tyres have lifted.
+    pub lifted: [bool; 4],
+}
+
+impl TiltStep {
+    fn of(tilt_rad: f64, e: &Equilibrium) -> Self {
+        Self {
+            tilt_rad,
+            loads_n: e.loads_n,
+            joint_rad: e.joint_rad,
+            lifted: e.lifted,
+        }
+    }
+}
+
 /// The vehicle standing straight on `ground`, the plane tilted at
 /// `heading_from_uphill_rad`; `friction` gives the sliding event.
-/// `on_step` sees each step's equilibrium.
+/// `on_step` sees each step. A single rigid body on rigid contacts on a
+/// level plane has closed forms for all of it ([`super::rigid_tilt`]);
+/// anything else is followed by the statics core's continuation.
 pub fn tilt_on<G: Ground + ?Sized>(
     vehicle: &Vehicle,
     contacts: &ContactSpec,
     ground: &G,
     heading_from_uphill_rad: f64,
     friction: Option<f64>,
-    on_step: impl FnMut(f64, &Equilibrium),
+    mut on_step: impl FnMut(TiltStep),
 ) -> Result<TiltResult, TiltError> {
     if !heading_from_uphill_rad.is_finite() || friction.is_some_and(|m| !m.is_finite()) {
         return Err(TiltError::NotFinite);
@@ -79,8 +106,24 @@ pub fn tilt_on<G: Ground + ?Sized>(
     let model = Model::new(vehicle, vehicle.straight(), contacts)?;
     let l = model.longitudinal.truncate();
     let path = tilted_gravity(l, heading_from_uphill_rad);
-    let mut result = overturn(&model, ground, &path, friction, on_step)?;
-    let Some(mut loss) = result.tip else {
+    let level = ground
+        .plane()
+        .is_some_and(|p| p.gradient == glam::DVec2::ZERO);
+    if model.is_rigid_body() && level {
+        let stance = vehicle.stance_straight();
+        return Ok(super::rigid_tilt::rigid_tilt(
+            &model,
+            &stance,
+            &path,
+            heading_from_uphill_rad,
+            friction,
+            on_step,
+        ));
+    }
+    let mut result = overturn(&model, ground, &path, friction, |a, e| {
+        on_step(TiltStep::of(a, e))
+    })?;
+    let Some(loss) = result.tip else {
         return Ok(TiltResult {
             overturn: result,
             tip_side: None,
@@ -91,25 +134,11 @@ pub fn tilt_on<G: Ground + ?Sized>(
     let solver = Solver::new(&model, ground);
     let mut s = loss.state;
     let g = path(loss.angle_rad);
-    let mut tip_side = solver
+    let tip_side = solver
         .solve(&mut s, g)
         .ok()
         .and_then(|eq| Modes::new(&model, &eq, g).measures().weakest())
         .map(|m| m.side);
-    let flat = ground
-        .plane()
-        .is_some_and(|p| p.gradient == glam::DVec2::ZERO);
-    if model.is_rigid_body() && flat {
-        // The closed form of a rigid body on rigid contacts, which the
-        // continuation finds too (a test holds them together).
-        if let Ok(exact) = crate::support::overturn::static_overturn(
-            &vehicle.stance_straight(),
-            heading_from_uphill_rad,
-        ) {
-            loss.angle_rad = exact.angle_rad;
-            tip_side = Some(exact.edge);
-        }
-    }
     result.set_loss(loss);
     Ok(TiltResult {
         overturn: result,
@@ -131,6 +160,6 @@ pub fn tilt(
         &crate::ground::Flat,
         heading_from_uphill_rad,
         friction,
-        |_, _| {},
+        |_| {},
     )
 }

@@ -2,9 +2,9 @@
 //! bit (compared on the bits of each f64, so -0.0 and 0.0 differ too).
 
 use proptest::prelude::*;
-use tipover::support::overturn::static_overturn;
 use tipover::scenarios::batch::{BatchError, CircleBatch, OverturnBatch, PhiAxes, SlopeGravity};
 use tipover::scenarios::circle::{CircleSetup, Motion};
+use tipover::support::overturn::static_overturn;
 
 use crate::common::{shipped, vehicle};
 

@@ -5,9 +5,9 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 use glam::DVec3;
 use proptest::prelude::*;
 use tipover::file::parse_vehicle;
+use tipover::scenarios::circle::{CircleSetup, Motion};
 use tipover::support::overturn::static_overturn;
 use tipover::support::stability::{evaluate, EdgeSide};
-use tipover::scenarios::circle::{CircleSetup, Motion};
 use tipover::vehicle::{AddedMass, Body, CgSpec, Vehicle};
 use tipover::STANDARD_GRAVITY_M_S2 as G;
 

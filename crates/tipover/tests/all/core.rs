@@ -10,17 +10,19 @@ use std::f64::consts::FRAC_PI_2;
 
 use glam::{DVec2, DVec3};
 use tipover::ground::{Flat, HeightField};
-use tipover::support::overturn::static_overturn;
-use tipover::mechanics::placement::settle;
 use tipover::mechanics::continuation::overturn;
+use tipover::mechanics::placement::settle;
+use tipover::mechanics::LATERAL_GIVE;
 use tipover::mechanics::{
     ContactSpec, EventKind, Model, OverturnError, Solver, TyreContact, Wheels,
 };
 use tipover::scenarios::tilt::{tilt, tilted_gravity, TiltError};
+use tipover::support::overturn::static_overturn;
 use tipover::vehicle::{ConventionalSpec, PivotSpec, Vehicle};
 use tipover::STANDARD_GRAVITY_M_S2 as G;
 
 use crate::common::{core_tip_rad, shipped};
+use crate::reference::{plane_loads, Section, Spread};
 
 /// The continuation's tip against a closed form, rad: its bracket is 1e-5
 /// degree; rigid contacts are penalty springs that deflect a millionth of
@@ -165,7 +167,9 @@ fn level_ground_deflection_is_load_over_stiffness() {
         ..ContactSpec::braked()
     };
     let m = Model::new(&v, v.straight(), &contacts).unwrap();
-    let eq = settle(&m, &Flat, DVec2::X, DVec3::new(0.0, 0.0, -G)).unwrap().0;
+    let eq = settle(&m, &Flat, DVec2::X, DVec3::new(0.0, 0.0, -G))
+        .unwrap()
+        .0;
     let w = 950.0 * G;
     let rear = w * (1.2 - 0.8) / 1.2 / 2.0;
     let front = w * 0.8 / 1.2 / 2.0;
@@ -307,9 +311,14 @@ fn a_sloped_height_field_is_the_tilted_gravity() {
     let mut s = tipover::mechanics::State::REFERENCE;
     s.config.rotation = glam::DMat3::from_rotation_x(slope);
     let on_field = solver.solve(&mut s, DVec3::new(0.0, 0.0, -G)).unwrap();
-    let flat = settle(&m, &Flat, DVec2::X, DVec3::new(0.0, -G * slope.sin(), -G * slope.cos()))
-        .unwrap()
-        .0;
+    let flat = settle(
+        &m,
+        &Flat,
+        DVec2::X,
+        DVec3::new(0.0, -G * slope.sin(), -G * slope.cos()),
+    )
+    .unwrap()
+    .0;
     for i in 0..4 {
         assert!(
             (on_field.loads_n[i] - flat.loads_n[i]).abs() < 1e-3 * 950.0 * G,
@@ -423,6 +432,11 @@ fn four_springs(c: &[DVec2; 4], p: DVec2, n: f64, k: [f64; 4]) -> [f64; 4] {
 /// left wheel is the one that lifts (the old code lifted the rear right and
 /// gave 672.3 / 0 / 920.6 / 6475.2 N). With front tyres four times stiffer,
 /// again the wheel whose spring would go into tension lifts.
+///
+/// Rigid contacts are equal springs at the contact centres (MODEL section
+/// 10), here [`four_springs`]; stiff tyres follow the bed law, whose own
+/// roll stiffness shares the moment too, here [`plane_loads`] with the bed
+/// sampled across each segment.
 #[test]
 fn the_wheel_whose_spring_would_pull_is_the_one_that_lifts() {
     use tipover::scenarios::circle::{CircleSetup, Motion};
@@ -435,7 +449,7 @@ fn the_wheel_whose_spring_would_pull_is_the_one_that_lifts() {
         ([1.0, 1.0, 4.0, 4.0], 30.0, false),
     ] {
         let contacts = ContactSpec {
-            stiffness_n_m: k.map(|x| (!rigid).then_some(x * 1e9)),
+            stiffness_n_m: k.map(|x| (!rigid).then_some(x * 1e10)),
             ..ContactSpec::defaults(&v)
         };
         let steer = v.steady_turn(5.0).unwrap();
@@ -447,7 +461,8 @@ fn the_wheel_whose_spring_would_pull_is_the_one_that_lifts() {
         let centres: [DVec2; 4] =
             core::array::from_fn(|i| (st.contacts[i].a + st.contacts[i].b) / 2.0);
         let p = st.cg_m.truncate() + g.truncate() * (st.cg_m.z / -g.z);
-        let springs = four_springs(&centres, p, v.mass_kg() * -g.z, k);
+        let n = v.mass_kg() * -g.z;
+        let springs = four_springs(&centres, p, n, k);
         let pulled: Vec<usize> = (0..4).filter(|&i| springs[i] < 0.0).collect();
         let lifted: Vec<usize> = (0..4).filter(|&i| loads.lifted[i]).collect();
         assert_eq!(
@@ -456,20 +471,35 @@ fn the_wheel_whose_spring_would_pull_is_the_one_that_lifts() {
             loads.normal_n
         );
         let total: f64 = loads.normal_n.iter().sum();
-        assert!((total - v.mass_kg() * -g.z).abs() < 1e-6 * total);
-        // And the loads are the springs' with the pulled one taken away
-        // (the expected 0 / 672.3 / 1817.1 / 5578.8 N for the
-        // first case).
-        let mut kept = k;
-        for &i in &pulled {
-            kept[i] = 0.0;
-        }
-        let want = four_springs(&centres, p, v.mass_kg() * -g.z, kept);
-        // Rigid contacts are penalty springs deflecting a millionth of the
-        // vehicle's size: the loads are the rigid ones to about 1e-5.
+        assert!((total - n).abs() < 1e-6 * total);
+        let want = if rigid {
+            // The springs' with the pulled one taken away (the issue's
+            // expected 0 / 672.3 / 1817.1 / 5578.8 N).
+            let mut kept = k;
+            for &i in &pulled {
+                kept[i] = 0.0;
+            }
+            four_springs(&centres, p, n, kept)
+        } else {
+            // Each tyre's spring is shortened by its static level load (the
+            // springs' at the contact centres) over its stiffness, the same
+            // across its width (MODEL section 10).
+            let level = four_springs(&centres, st.cg_m.truncate(), v.mass_kg() * G, k);
+            let preload = core::array::from_fn(|i| level[i] / k[i]);
+            let seg = st.contacts.map(|s| [s.a, s.b]);
+            plane_loads(&seg, k, [Spread::Bed; 4], preload, p, n)
+        };
+        // Rigid contacts are the closed form's, within its weight on the
+        // tyres' moments (1e-6). The sprung ones deflect under a
+        // micrometre (small displacement holds to about 1e-6 of the load);
+        // their grips give sideways (1e-4 of the length under the static
+        // load, the core's lateral give), which turns the vehicle on the
+        // slope by some 5e-5 rad and moves the loads by 3e-5 of the total
+        // (3e-6 with a give ten times smaller): the tolerance is the give.
+        let tol = if rigid { 2e-5 } else { LATERAL_GIVE };
         for (i, want) in want.iter().enumerate() {
             assert!(
-                (loads.normal_n[i] - want).abs() < 1e-5 * total,
+                (loads.normal_n[i] - want).abs() < tol * total,
                 "k {k:?} slope {slope_deg} tyre {i}: {} against {want}",
                 loads.normal_n[i],
             );
@@ -658,30 +688,16 @@ fn open_differentials_hold_it_while_a_wheel_of_each_axle_is_down() {
     assert!(loss.angle_rad < want);
 }
 
-/// Soft tyres on a pure side slope, against a closed form written here for
-/// a tractor symmetric fore and aft (equal tracks and tyres, the centre of
-/// gravity midway), so that the problem is plane. It tips as its uphill
-/// wheels lift (a rigid body on one edge has no other equilibrium). At that
-/// moment:
-/// - the downhill tyres bear on their outer edges, half the track plus half
-///   a tyre, a, from the centre line;
-/// - their springs (2k for the pair) carry the ground force's component
-///   along the body's vertical axis, W cos(alpha + phi), less what the
-///   uphill pair's sideways force adds to it (T_u sin phi);
-/// - the uphill pair touches with its inner edges at its free length, so
-///   the body is turned relative to the ground by tan(phi) = c / t, the
-///   downhill compression over the track;
-/// - the downhill contact point is c - P above the body's reference ground
-///   plane (P the level compression, W / 4k).
-///
-/// The gravity line through the centre of gravity then meets the contact:
-/// alpha = atan(a / (h - c + P)) - phi, solved by fixed-point iteration.
-/// The uphill tyres let go of their sideways force once their springs reach
-/// their free length (they could hold the vehicle through the spring's
-/// tilted axis alone otherwise), so T_u = 0 at the tip; the test also
-/// reports the equal share, T_u = W sin(alpha) / 2, to show the difference.
+/// Soft tyres on a pure side slope, against [`reference::Section`]: a
+/// tractor symmetric fore and aft (equal tracks and tyres, the centre of
+/// gravity midway) broadside is a plane problem, solved there in large
+/// displacement with the bed integrated numerically across each tread.
+/// The core's 3-D answer agrees to within the lateral grip's give (the
+/// tread's sideways creep under the grip, which the section takes as nil)
+/// and the section's integration: 1e-4 degree from 50 kN/m (a roll of 6
+/// degrees at the fold, 8 cm of compression downhill) to 10 MN/m.
 #[test]
-fn soft_tyres_tip_where_the_deflected_geometry_says() {
+fn soft_tyres_tip_where_the_section_in_large_displacement_says() {
     let (w_kg, h, t, p) = (950.0, 0.6, 0.8, 0.2);
     let spec = ConventionalSpec {
         mass_kg: w_kg,
@@ -704,42 +720,33 @@ fn soft_tyres_tip_where_the_deflected_geometry_says() {
         },
     };
     let v = Vehicle::conventional(spec).unwrap();
-    let w = w_kg * G;
-    let a = t / 2.0 + p / 2.0;
-    for k in [2e5, 1e6] {
-        let closed = |share: f64| {
-            let p0 = w / (4.0 * k);
-            let mut alpha: f64 = (a / h).atan();
-            for _ in 0..200 {
-                let mut phi = 0.0f64;
-                for _ in 0..50 {
-                    let tu = share * w * alpha.sin() / 2.0;
-                    let spring = w * alpha.cos() * phi.cos() - (w * alpha.sin() - tu) * phi.sin();
-                    phi = (spring / (2.0 * k) / t).atan();
-                }
-                let c = t * phi.tan();
-                alpha = (a / (h - c + p0)).atan() - phi;
-            }
-            alpha
+    let rigid = ((t / 2.0 + p / 2.0) / h).atan();
+    for k in [5e4, 2e5, 1e6, 1e7] {
+        let section = Section {
+            weight_n: w_kg * G,
+            cg_height_m: h,
+            half_track_m: t / 2.0,
+            width_m: p,
+            k_n_m: 2.0 * k,
         };
+        let (want, roll) = section.fold();
         let contacts = ContactSpec {
             stiffness_n_m: [Some(k); 4],
             ..ContactSpec::braked()
         };
         let got = continuation_tip(&v, &contacts, FRAC_PI_2);
-        let (shared, none) = (closed(1.0), closed(0.0));
         eprintln!(
-            "k {k}: core {:.4}, closed form {:.4} (uphill sideways force shared) / {:.4} (none); rigid {:.4}",
+            "k {k}: core {:.4}, section {:.4} (roll {:.3} there); rigid {:.4}",
             deg(got),
-            deg(shared),
-            deg(none),
-            deg((a / h).atan())
+            deg(want),
+            deg(roll),
+            deg(rigid)
         );
         assert!(
-            (got - none).abs() < 0.01f64.to_radians(),
-            "k {k}: core {} against {}",
+            (got - want).abs() < 0.001f64.to_radians(),
+            "k {k}: core {} against the section's {}",
             deg(got),
-            deg(none)
+            deg(want)
         );
     }
 }

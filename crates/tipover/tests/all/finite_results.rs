@@ -13,10 +13,10 @@ use glam::DVec3;
 use proptest::prelude::*;
 use tipover::file::parse_vehicle;
 use tipover::ground::GroundPlane;
-use tipover::support::overturn::{map_minima, static_overturn, Overturn};
-use tipover::support::stability::{evaluate, Stability};
 use tipover::publication::paper_index::PaperSetup;
 use tipover::scenarios::circle::{CircleSetup, Motion};
+use tipover::support::overturn::{map_minima, static_overturn, Overturn};
+use tipover::support::stability::{evaluate, Stability};
 use tipover::vehicle::{
     MAX_LENGTH_M, MAX_LIMIT_ANGLE_RAD, MAX_MASS_KG, MIN_LENGTH_M, MIN_LIMIT_ANGLE_RAD, MIN_MASS_KG,
     MIN_STOP_ANGLE_RAD,

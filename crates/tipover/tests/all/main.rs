@@ -13,5 +13,6 @@ mod modes;
 mod paper_index;
 mod pivot_phase;
 mod properties;
+mod reference;
 mod tanks;
 mod vehicle_files;

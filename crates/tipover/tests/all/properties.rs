@@ -5,9 +5,9 @@ use std::f64::consts::{PI, TAU};
 use glam::DVec2;
 use proptest::prelude::*;
 use tipover::ground::GroundPlane;
+use tipover::scenarios::circle::CircleSetup;
 use tipover::support::overturn::{map_minima, static_overturn};
 use tipover::support::stability::{evaluate, EdgeSide, Stability};
-use tipover::scenarios::circle::CircleSetup;
 use tipover::vehicle::stance::Pose;
 use tipover::vehicle::{Steering, Vehicle};
 

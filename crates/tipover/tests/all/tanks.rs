@@ -6,8 +6,8 @@ use std::f64::consts::FRAC_PI_2;
 use glam::DVec3;
 use tipover::ground::GroundPlane;
 use tipover::measures::evaluator::Evaluator;
-use tipover::support::stability::evaluate;
 use tipover::mechanics::ContactSpec;
+use tipover::support::stability::evaluate;
 use tipover::vehicle::{AddedMass, Body, CgSpec, TankShape, TankSpec, Vehicle};
 
 use crate::common::{core_tip_rad, shipped};
