@@ -81,7 +81,7 @@ impl Conditions {
 /// whose contact ends `active` bear, every wheel taken as braked when
 /// `braked`: at a braked tyre's centre of pressure (so that the vehicle can
 /// turn about where a braked tyre bears, its edge once it rolls onto it);
-/// a differential's rolling at its two tyres' centres. Across the wheel a
+/// a differential's rolling at its two tyres' centres of pressure too. Across the wheel a
 /// tyre gives a little ([`lateral_grips`]).
 pub(crate) fn tyre_rows(
     model: &Model,
@@ -99,13 +99,15 @@ pub(crate) fn tyre_rows(
         }
         let law = &ev.tyres[i].law;
         let load = law.load_n().max(0.0);
-        let centre = f.point(t.body, t.centre_m());
-        let rot = f.rot[centre.body];
+        let rot = f.rot[t.body];
         let fwd = rot * t.forward;
         let wheels = if braked { Wheels::Braked } else { t.wheels };
+        // Along the wheel the ground holds the tyre where it bears, at its
+        // centre of pressure (a braked tyre turns about that; the forces
+        // there balance with the load's).
+        let at = ev.tyres[i].centre_of_pressure_m();
+        let pk = f.point_at(t.body, at);
         if wheels == Wheels::Braked {
-            let at = ev.tyres[i].centre_of_pressure_m();
-            let pk = f.point_at(t.body, at);
             out.push(
                 pk.along(fwd),
                 load,
@@ -116,8 +118,8 @@ pub(crate) fn tyre_rows(
                 },
             );
         }
-        fwd_row[i] = centre.along(fwd);
-        fwd_at[i] = (fwd, centre.p);
+        fwd_row[i] = pk.along(fwd);
+        fwd_at[i] = (fwd, at);
     }
     if braked {
         return;

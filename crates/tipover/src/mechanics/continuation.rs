@@ -242,6 +242,39 @@ fn moved(model: &Model, a: &Equilibrium, b: &Equilibrium) -> f64 {
     t.max(travel)
 }
 
+/// A step whose loads leave the line through the last two points by more
+/// than this fraction of the weight has left the branch it followed (a
+/// tyre that would lift found loaded again, another lifted instead): it is
+/// taken again shorter. The loads are smooth along a branch between
+/// events, and a step that reaches an event ends near it.
+const LOAD_JUMP: f64 = 0.03;
+
+/// True when `p`'s loads are off the secant through `prev` and `lo` (or,
+/// without `prev`, off `lo`'s by more than four times as much), or a load
+/// falling to near zero into `lo` rises again in the step (the tyre let go
+/// and the vehicle rocked back onto it).
+fn jumped(model: &Model, prev: Option<&Point>, lo: &Point, p: &Point) -> bool {
+    let w = model.mass_kg * crate::STANDARD_GRAVITY_M_S2;
+    (0..4).any(|i| {
+        let (l0, l1) = (lo.eq.loads_n[i], p.eq.loads_n[i]);
+        match prev {
+            Some(q) if lo.a > q.a => {
+                let slope = (l0 - q.eq.loads_n[i]) / (lo.a - q.a);
+                // A lift on the way cuts the line at zero.
+                let want = (l0 + slope * (p.a - lo.a)).max(0.0);
+                (l1 - want).abs() > LOAD_JUMP * w || rocked(l0, slope, l1, w)
+            }
+            _ => (l1 - l0).abs() > 4.0 * LOAD_JUMP * w,
+        }
+    })
+}
+
+/// A load `l0` near zero, falling at `slope` per radian, found at `l1`
+/// above it a step later: let go and borne again.
+fn rocked(l0: f64, slope: f64, l1: f64, w: f64) -> bool {
+    l0 > 0.0 && l0 < LOAD_JUMP * w && slope < 0.0 && l1 > l0 + 1e-3 * w
+}
+
 /// The following of one tilt path.
 struct Follow<'a, G: ?Sized, P> {
     model: &'a Model,
@@ -432,6 +465,7 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
         on_step(0.0, &level.eq);
         let (mut lo, mut prev) = (level, None::<Point>);
         let mut step = TILT_STEP_RAD;
+        let mut let_go = [false; 4];
         let mut slid = self
             .friction
             .is_some_and(|mu| self.value(Watch::Slide(mu), &level) <= 0.0);
@@ -442,8 +476,9 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
             let a = (lo.a + step).min(MAX_TILT_RAD);
             match self.step(&lo, a) {
                 Ok(p)
-                    if moved(self.model, &lo.eq, &p.eq) > MOTION_PER_STEP_RAD
-                        && step > MIN_STEP_RAD =>
+                    if step > MIN_STEP_RAD
+                        && (moved(self.model, &lo.eq, &p.eq) > MOTION_PER_STEP_RAD
+                            || jumped(self.model, prev.as_ref(), &lo, &p)) =>
                 {
                     step *= 0.5;
                 }
@@ -456,7 +491,34 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
                     let (ws, nw) = self.watches(&lo, slid);
                     let mut found: [(f64, Option<Event>); 8] = [(f64::INFINITY, None); 8];
                     let mut nf = 0;
+                    // A step this short that still jumps: the equilibrium
+                    // followed ended as a tyre let go, and the vehicle
+                    // rocked onto another (it lands loaded again). The
+                    // tyre's lift is where its load reached zero.
+                    let snapped = jumped(self.model, prev.as_ref(), &lo, &p).then(|| {
+                        let w = self.model.mass_kg * crate::STANDARD_GRAVITY_M_S2;
+                        (0..4).find(|&i| {
+                            let l = lo.eq.loads_n[i];
+                            l < LOAD_JUMP * w && !lo.eq.lifted[i] && p.eq.loads_n[i] > l
+                        })
+                    });
+                    if let Some(Some(i)) = snapped {
+                        // Where the load's line from before reaches zero.
+                        let l = lo.eq.loads_n[i];
+                        let at = match &prev {
+                            Some(q) if lo.a > q.a && q.eq.loads_n[i] > l => {
+                                let slope = (l - q.eq.loads_n[i]) / (lo.a - q.a);
+                                (lo.a - l / slope).min(a)
+                            }
+                            _ => lo.a,
+                        };
+                        found[nf] = (at, Some(self.event(EventKind::Lift(i), at, &lo, None)));
+                        nf += 1;
+                    }
                     for w in ws[..nw].iter().flatten() {
+                        if matches!(snapped, Some(Some(i)) if *w == Watch::Load(i)) {
+                            continue;
+                        }
                         if self.reached(*w, &p) {
                             let (at, before) = self.find(*w, lo, prev, (a, Some(p)));
                             let kind = Self::kind_of(*w, Some(&p));
@@ -476,10 +538,25 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
                             slid = true;
                         }
                         tipped = e.kind == EventKind::Tip;
+                        // A tyre rocking at its lift (let go, borne again
+                        // by a little, let go) lifts once: again only once
+                        // it has come down and borne a share.
+                        if let EventKind::Lift(i) = e.kind {
+                            if let_go[i] {
+                                continue;
+                            }
+                            let_go[i] = true;
+                        }
                         out.push(*e);
                     }
                     if tipped {
                         return Ok(out);
+                    }
+                    let w = self.model.mass_kg * crate::STANDARD_GRAVITY_M_S2;
+                    for (i, g) in let_go.iter_mut().enumerate() {
+                        if p.eq.loads_n[i] > LOAD_JUMP * w {
+                            *g = false;
+                        }
                     }
                     on_step(a, &p.eq);
                     prev = Some(lo);

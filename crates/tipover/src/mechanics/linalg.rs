@@ -290,7 +290,7 @@ impl Rows {
 /// length. The conditions of the core are exactly dependent (rows of the
 /// same rigid motion) or independent by a margin of the geometry's size,
 /// so the choice does not move an answer (a test scales it).
-pub(crate) const RANK_TOL: f64 = 1e-9;
+pub(crate) const RANK_TOL: f64 = 1e-4;
 
 /// An orthonormal split of the first `n` coordinates: the span of some
 /// rows (`range`, `rank` vectors) and its complement (`null`, the motions

@@ -385,8 +385,10 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         self.check_gravity(g)?;
         let start = state.config;
         self.search(state, g, Hold::Placed(placement), &start)?;
-        // The tyres keep the hold they took while placed: what the
-        // placement carried besides passes to them.
+        // The tyres take hold where the placement left them: their grips
+        // unstretched there, so that the answer does not depend on how the
+        // placement shared the load with them.
+        state.lateral_m = [0.0; 4];
         self.search(state, g, Hold::Tyres, &start)
     }
 
