@@ -1,20 +1,23 @@
-//! The tangential conditions of the tyres, the joint's stops, and the
-//! conditions that place a vehicle (MODEL section 10).
+//! The tyres' grips, the joint's stops, and the conditions that place a
+//! vehicle (MODEL section 10).
 //!
-//! A tyre's tangential condition holds its contact in the plane of its
-//! own body's rim (the body's x-y plane, where the contact segments lie):
-//! the velocity of its segment has no component across the wheel (every
-//! loaded tyre), nor along it at the ends that bear (braked), and a
-//! differential's two wheels roll equally and oppositely. The conditions are on velocities: a rolling
-//! wheel's contact moves along, so the configuration a path reaches
-//! integrates them; and since every contact lies in its body's rim plane,
-//! the conditions never lock the springs against each other (they leave
-//! the body free to sink and turn about any line in that plane).
+//! A tyre holds the ground tangentially through stiff springs on the
+//! motion of its contact since it took hold (its grips): across its wheel
+//! (every loaded tyre), along it (a braked one, where it bears: at its
+//! centre of pressure), and an open differential's two wheels rolling
+//! equally and oppositely (a spring on the sum of their motions along).
+//! Each gives by [`LATERAL_GIVE`] of the vehicle's length under its static
+//! load, so that where several hold one motion (two braked axles; two
+//! differentials; a braked axle on uneven ground, whose contacts at
+//! different heights would lock the body's pitch) they share it as their
+//! stiffnesses do, as real tyres' compliances share it, and no reaction
+//! rests on a small difference of geometry. The grips are on velocities:
+//! a rolling wheel's contact moves along freely, so the configuration a
+//! path reaches integrates them. A grip's force is along its direction at
+//! its point, turning with the body.
 //!
-//! A condition's reaction is a force along the condition's direction at
-//! its point, turning with the body; the reactions of a set of conditions
-//! that hold more than they need (two braked axles) are shared in
-//! proportion to the tyres' loads.
+//! The joint's stop (or a joint held at an angle) and a placement are
+//! conditions of positions: rows the search holds exactly.
 
 use glam::DVec3;
 
@@ -26,14 +29,6 @@ use super::model::{Model, Wheels};
 /// What a row is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Source {
-    /// Tyre `tyre`, along the world direction `dir` at its point `at`.
-    Tyre { tyre: usize, dir: DVec3, at: DVec3 },
-    /// A differential: both wheels of `axle` along their headings.
-    Differential {
-        axle: usize,
-        dirs: [DVec3; 2],
-        at: [DVec3; 2],
-    },
     /// The joint held at its stop or at an angle: how far it is from it, rad.
     Joint(f64),
     /// A placement condition, with how far it is from holding.
@@ -50,12 +45,10 @@ pub(crate) struct Conditions {
 }
 
 impl Source {
-    /// How far a condition of positions is from holding (0 for a condition
-    /// of velocities).
+    /// How far the condition is from holding.
     pub(crate) fn value(&self) -> f64 {
         match *self {
             Source::Joint(v) | Source::Place(v) => v,
-            _ => 0.0,
         }
     }
 }
@@ -74,81 +67,6 @@ impl Conditions {
             self.source[k] = source;
             self.rows.push(row);
         }
-    }
-}
-
-/// The tyres' tangential rows along their wheels at `ev` for the tyres
-/// whose contact ends `active` bear, every wheel taken as braked when
-/// `braked`: at a braked tyre's centre of pressure (so that the vehicle can
-/// turn about where a braked tyre bears, its edge once it rolls onto it);
-/// a differential's rolling at its two tyres' centres of pressure too. Across the wheel a
-/// tyre gives a little ([`lateral_grips`]).
-pub(crate) fn tyre_rows(
-    model: &Model,
-    ev: &Eval,
-    active: &[[bool; 2]; 4],
-    braked: bool,
-    out: &mut Conditions,
-) {
-    let f = &ev.frames;
-    let mut fwd_row = [ZERO7; 4];
-    let mut fwd_at = [(DVec3::ZERO, DVec3::ZERO); 4];
-    for (i, t) in model.tyres.iter().enumerate() {
-        if !(active[i][0] || active[i][1]) {
-            continue;
-        }
-        let law = &ev.tyres[i].law;
-        let load = law.load_n().max(0.0);
-        let rot = f.rot[t.body];
-        let fwd = rot * t.forward;
-        let wheels = if braked { Wheels::Braked } else { t.wheels };
-        // Along the wheel the ground holds the tyre where it bears, at its
-        // centre of pressure (a braked tyre turns about that; the forces
-        // there balance with the load's).
-        let at = ev.tyres[i].centre_of_pressure_m();
-        let pk = f.point_at(t.body, at);
-        if wheels == Wheels::Braked {
-            out.push(
-                pk.along(fwd),
-                load,
-                Source::Tyre {
-                    tyre: i,
-                    dir: fwd,
-                    at,
-                },
-            );
-        }
-        fwd_row[i] = pk.along(fwd);
-        fwd_at[i] = (fwd, at);
-    }
-    if braked {
-        return;
-    }
-    let bears = |i: usize| active[i][0] || active[i][1];
-    for axle in 0..2 {
-        let (l, r) = (2 * axle, 2 * axle + 1);
-        if model.tyres[l].wheels != Wheels::Differential || !(bears(l) && bears(r)) {
-            continue;
-        }
-        let mut row = fwd_row[l];
-        for (x, y) in row.iter_mut().zip(fwd_row[r]) {
-            *x += y;
-        }
-        let w = 2.0
-            * ev.tyres[l]
-                .law
-                .load_n()
-                .min(ev.tyres[r].law.load_n())
-                .max(0.0);
-        out.push(
-            row,
-            w,
-            Source::Differential {
-                axle,
-                dirs: [fwd_at[l].0, fwd_at[r].0],
-                at: [fwd_at[l].1, fwd_at[r].1],
-            },
-        );
     }
 }
 
@@ -221,42 +139,6 @@ pub(crate) fn add_force_jacobian(
     k[6][6] += qq;
 }
 
-/// `k` += the derivative of the reactions `lambda` of the conditions
-/// `conds` (their generalised force sum lambda_k row_k, at fixed lambda
-/// and fixed points of application). A braked tyre's row sits at its
-/// centre of pressure, which a stiff tyre moves across its segment with a
-/// turn of nanoradians: that shift's term (the reaction times the centre's
-/// sensitivity) would dominate the stiffness with nothing physical behind
-/// it, so it is left out, and Newton's method converges linearly there
-/// rather than wander.
-pub(crate) fn add_reaction_jacobian(
-    k: &mut Mat7,
-    model: &Model,
-    ev: &Eval,
-    conds: &Conditions,
-    lambda: &[f64; MAX_ROWS],
-) {
-    let fr = &ev.frames;
-    for (c, &l) in conds.source[..conds.rows.len()].iter().zip(lambda) {
-        if l == 0.0 {
-            continue;
-        }
-        match *c {
-            Source::Tyre { tyre, dir, at } => {
-                let pk = fr.point_at(model.tyres[tyre].body, at);
-                add_force_jacobian(k, fr, &pk, dir * l, true);
-            }
-            Source::Differential { axle, dirs, at } => {
-                for s in 0..2 {
-                    let pk = fr.point_at(model.tyres[2 * axle + s].body, at[s]);
-                    add_force_jacobian(k, fr, &pk, dirs[s] * l, true);
-                }
-            }
-            Source::Joint(_) | Source::Place(_) => {}
-        }
-    }
-}
-
 /// A tyre gives sideways by this fraction of the vehicle's length under a
 /// sideways force equal to its static load: enough that a pivoting axle
 /// swings on rigid contacts (its tyres scrub a few micrometres across the
@@ -264,43 +146,121 @@ pub(crate) fn add_reaction_jacobian(
 /// creeps a tenth of a millimetre at a friction demand of one).
 pub const LATERAL_GIVE: f64 = 1e-4;
 
-/// One tyre's grip across its wheel: a stiff spring on the velocity of its
-/// segment across the wheel (the same at every point of the segment, so
-/// it is taken at the centre).
+/// A braked tyre (or an open differential's pair) gives along its wheel
+/// by this fraction of the vehicle's length under its static load: ten
+/// times more stiffly than across, as a tyre's longitudinal slip stiffness
+/// exceeds its cornering stiffness. The ratio matters where a mechanism
+/// rests on the grips: a pivoting axle on one tyre is held by that tyre's
+/// sideways grip, which the vehicle's yaw on its braked axle relieves; at
+/// equal gives the yaw lets the axle fall past its stop's catch (heading
+/// 300 on the pivoting tractor: tip 38.18 degrees, where the axle on its
+/// stop and the tractor's three contacts give 37.49).
+pub const ALONG_GIVE: f64 = 0.1 * LATERAL_GIVE;
+
+/// The grips' slots: across each tyre's wheel (0-3), along a braked
+/// tyre's (4-7), an open differential's two wheels together (8, 9: rear,
+/// front axle).
+pub(crate) const GRIPS: usize = 10;
+
+/// One grip: a stiff spring on the motion along its row (the velocity of
+/// its points along their directions, summed), its force -k d along each
+/// direction at each point for a stretch d.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct LateralGrip {
+pub(crate) struct Grip {
     pub(crate) row: Vec7,
-    /// Stiffness, N/m: the tyre's static load over [`LATERAL_GIVE`] of the
-    /// vehicle's length.
+    /// Stiffness, N/m.
     pub(crate) k: f64,
-    pub(crate) dir: DVec3,
-    pub(crate) at: DVec3,
-    pub(crate) body: usize,
+    /// Where it acts: (tyre, body, world point, world direction), one or
+    /// two of them.
+    pub(crate) at: [(usize, usize, DVec3, DVec3); 2],
+    pub(crate) points: usize,
 }
 
-/// The lateral grips of the tyres `active` at `ev` (`None` for the others).
-pub(crate) fn lateral_grips(
+impl Grip {
+    /// Its points.
+    pub(crate) fn points(&self) -> &[(usize, usize, DVec3, DVec3)] {
+        &self.at[..self.points]
+    }
+}
+
+/// The grips in force at `ev` for the tyres whose contact ends `active`
+/// bear (every wheel taken as braked when `braked`).
+pub(crate) fn grips(
     model: &Model,
     ev: &Eval,
     active: &[[bool; 2]; 4],
     rigidity: super::model::Rigidity,
-) -> [Option<LateralGrip>; 4] {
+    braked: bool,
+) -> [Option<Grip>; GRIPS] {
     let f = &ev.frames;
-    core::array::from_fn(|i| {
-        let t = &model.tyres[i];
-        if !(active[i][0] || active[i][1]) {
-            return None;
+    let mut out = [None; GRIPS];
+    let bears = |i: usize| active[i][0] || active[i][1];
+    let k_of = |i: usize| model.tyres[i].static_load_n(rigidity) / (LATERAL_GIVE * model.length_m);
+    let k_along = |i: usize| model.tyres[i].static_load_n(rigidity) / (ALONG_GIVE * model.length_m);
+    let mut along: [Option<(Vec7, DVec3, DVec3)>; 4] = [None; 4];
+    for (i, t) in model.tyres.iter().enumerate() {
+        if !bears(i) {
+            continue;
         }
+        let rot = f.rot[t.body];
+        // Across: the same at every point of the segment, taken at its
+        // centre.
         let centre = f.point(t.body, t.centre_m());
-        let dir = f.rot[centre.body] * t.lateral;
-        Some(LateralGrip {
-            row: centre.along(dir),
-            k: t.static_load_n(rigidity) / (LATERAL_GIVE * model.length_m),
-            dir,
-            at: centre.p,
-            body: centre.body,
-        })
-    })
+        let lat = rot * t.lateral;
+        out[i] = Some(Grip {
+            row: centre.along(lat),
+            k: k_of(i),
+            at: [(i, t.body, centre.p, lat); 2],
+            points: 1,
+        });
+        // Along: where the tyre bears, at its centre of pressure.
+        let fwd = rot * t.forward;
+        let cop = ev.tyres[i].centre_of_pressure_m();
+        let pk = f.point_at(t.body, cop);
+        along[i] = Some((pk.along(fwd), cop, fwd));
+        if braked || t.wheels == Wheels::Braked {
+            out[4 + i] = Some(Grip {
+                row: pk.along(fwd),
+                k: k_along(i),
+                at: [(i, t.body, cop, fwd); 2],
+                points: 1,
+            });
+        }
+    }
+    if braked {
+        return out;
+    }
+    for axle in 0..2 {
+        let (l, r) = (2 * axle, 2 * axle + 1);
+        if model.tyres[l].wheels != Wheels::Differential {
+            continue;
+        }
+        let (Some(a), Some(b)) = (along[l], along[r]) else {
+            continue;
+        };
+        let mut row = a.0;
+        for (x, y) in row.iter_mut().zip(b.0) {
+            *x += y;
+        }
+        // Against a roll of both wheels along by d the spring stretches by
+        // 2 d and pushes each by 2 k d: the two wheels' own stiffness.
+        out[8 + axle] = Some(Grip {
+            row,
+            k: 0.25 * (k_along(l) + k_along(r)),
+            at: [
+                (l, model.tyres[l].body, a.1, a.2),
+                (r, model.tyres[r].body, b.1, b.2),
+            ],
+            points: 2,
+        });
+    }
+    out
+}
+
+/// The grips that let go when tyre `i` lifts: its own two, and its axle's
+/// differential.
+pub(crate) fn grips_of(i: usize) -> [usize; 3] {
+    [i, 4 + i, 8 + i / 2]
 }
 
 #[cfg(test)]

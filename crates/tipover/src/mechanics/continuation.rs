@@ -638,15 +638,29 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
         let mut best: Option<(Point, f64, i8)> = None;
         for sign in [1i8, -1] {
             let (q0, q1) = (from.eq.joint_rad, f64::from(sign) * stop);
-            let n = libm::ceil((q1 - q0).abs() / LEAD_STEP_RAD).max(1.0) as usize;
+            // Led in steps of LEAD_STEP_RAD, a step that finds no
+            // equilibrium halved (to a sixteenth) and tried again.
             let mut st = from.state;
+            let (mut q, mut dq) = (q0, LEAD_STEP_RAD);
             let mut led = true;
-            for k in 1..=n {
-                let q = q0 + (q1 - q0) * (k as f64 / n as f64);
-                let held = self.solver.with_joint_held(Some(q));
-                if let Err(e) = held.solve(&mut st, g) {
-                    #[cfg(feature = "std")]
-                    std::eprintln!("catch sign {sign} q {q}: {e:?}");
+            while (q1 - q).abs() > 1e-12 {
+                let next_q = if (q1 - q).abs() <= dq {
+                    q1
+                } else {
+                    q + dq * (q1 - q).signum()
+                };
+                let mut next = st;
+                if self
+                    .solver
+                    .with_joint_held(Some(next_q))
+                    .solve(&mut next, g)
+                    .is_ok()
+                {
+                    st = next;
+                    q = next_q;
+                } else if dq > LEAD_STEP_RAD / 16.0 {
+                    dq *= 0.5;
+                } else {
                     led = false;
                     break;
                 }

@@ -36,7 +36,7 @@ pub mod solver;
 pub mod tyre_law;
 
 pub use config::Config;
-pub use constraints::LATERAL_GIVE;
+pub use constraints::{ALONG_GIVE, LATERAL_GIVE};
 pub use continuation::{overturn, Event, EventKind, Overturn, OverturnError, TiltPath, TipCause};
 pub use model::{ContactSpec, Model, ModelError, Rigidity, Wheels};
 pub use modes::{Mode, ModeMeasures, Modes};

@@ -28,8 +28,7 @@ use glam::{DMat3, DVec3};
 
 use super::config::{angle_between, Config};
 use super::constraints::{
-    add_force_jacobian, add_reaction_jacobian, joint_row, lateral_grips, tyre_rows, Conditions,
-    LateralGrip, Source,
+    add_force_jacobian, grips, grips_of, joint_row, Conditions, Grip, Source, GRIPS,
 };
 use super::energy::{evaluate, EnergyError, Eval};
 use super::linalg::{
@@ -47,8 +46,9 @@ pub struct State {
     pub config: Config,
     /// Which contact ends hold tangentially (those that bore).
     pub(crate) active: [[bool; 2]; 4],
-    /// How far each tyre has given sideways since it took hold, m.
-    pub(crate) lateral_m: [f64; 4],
+    /// How far each grip has given since it took hold, m (slots as
+    /// [`GRIPS`]).
+    pub(crate) slip_m: [f64; GRIPS],
     /// -1 or +1 when the joint rests on its stop that way, else 0.
     pub(crate) stop: i8,
 }
@@ -59,7 +59,7 @@ impl State {
     pub const REFERENCE: State = State {
         config: Config::REFERENCE,
         active: [[true; 2]; 4],
-        lateral_m: [0.0; 4],
+        slip_m: [0.0; GRIPS],
         stop: 0,
     };
 
@@ -268,7 +268,7 @@ struct Converged {
     ev: Eval,
     conds: Conditions,
     lambda: [f64; MAX_ROWS],
-    lateral: [Option<LateralGrip>; 4],
+    grips: [Option<Grip>; GRIPS],
     stability: f64,
     iterations: usize,
 }
@@ -347,17 +347,16 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     }
 
     /// The energy at `state` moved by `d` (as [`Config::moved`]) together
-    /// with the tyres' lateral grips, springs stretched by the move: the
-    /// quantity each search descends, J. An equilibrium is its minimum
-    /// over the motions the hard conditions (braked and coupled wheels)
-    /// allow (for tests that perturb an equilibrium).
+    /// with the tyres' grips, springs stretched by the move: the quantity
+    /// each search descends, J. An equilibrium is its minimum (for tests
+    /// that perturb an equilibrium).
     pub fn merit_j(&self, state: &State, d: [f64; 7], g: DVec3) -> Option<f64> {
         let ev = self.eval(&state.config, g).ok()?;
-        let lat = self.lateral_at(&ev, state);
+        let grips = self.grips_at(&ev, state);
         let e = self.energy_j(&state.config.moved(d), g)?;
-        let springs: f64 = lat
+        let springs: f64 = grips
             .iter()
-            .zip(state.lateral_m)
+            .zip(state.slip_m)
             .filter_map(|(gr, s)| {
                 gr.as_ref()
                     .map(|gr| 0.5 * gr.k * (s + dot(&gr.row, &d)).powi(2))
@@ -388,7 +387,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         // The tyres take hold where the placement left them: their grips
         // unstretched there, so that the answer does not depend on how the
         // placement shared the load with them.
-        state.lateral_m = [0.0; 4];
+        state.slip_m = [0.0; GRIPS];
         self.search(state, g, Hold::Tyres, &start)
     }
 
@@ -422,9 +421,8 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     fn conditions(&self, ev: &Eval, state: &State, hold: Hold<'_>) -> Conditions {
         let mut c = Conditions::EMPTY;
         let w = self.model.mass_kg * crate::STANDARD_GRAVITY_M_S2;
-        match hold {
-            Hold::Tyres => tyre_rows(self.model, ev, &state.active, self.braked, &mut c),
-            Hold::Placed(p) => place_rows(p, ev, &mut c),
+        if let Hold::Placed(p) = hold {
+            place_rows(p, ev, &mut c);
         }
         if let Some(j) = &self.model.joint {
             let q = state.config.joint_rad;
@@ -478,7 +476,9 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             if !(state.active[i][0] || state.active[i][1]) {
                 // A tyre that lifted lets go: it takes hold afresh where it
                 // comes down.
-                state.lateral_m[i] = 0.0;
+                for k in grips_of(i) {
+                    state.slip_m[k] = 0.0;
+                }
             }
         }
         let Some(j) = &self.model.joint else {
@@ -509,11 +509,11 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         changed
     }
 
-    /// The lateral grips in force at `ev`. They hold while a placement
-    /// does too: a placement's line and heading alone leave the vehicle free
-    /// to swing sideways about them (a free axle's end slides downhill).
-    fn lateral_at(&self, ev: &Eval, state: &State) -> [Option<LateralGrip>; 4] {
-        lateral_grips(self.model, ev, &state.active, self.rigidity)
+    /// The grips in force at `ev`. They hold while a placement does too:
+    /// a placement's line and heading alone leave the vehicle free to swing
+    /// sideways about them (a free axle's end slides downhill).
+    fn grips_at(&self, ev: &Eval, state: &State) -> [Option<Grip>; GRIPS] {
+        grips(self.model, ev, &state.active, self.rigidity, self.braked)
     }
 
     /// Newton's method with the holding set fixed.
@@ -546,17 +546,19 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             });
             let nr = conds.rows.len();
             let sp = split(&rows[..nr], n);
-            // The tyres' lateral grips: stiff springs on the sideways
-            // velocity of their segments (their forces -k d).
-            let lat = self.lateral_at(&ev, state);
+            // The tyres' grips: stiff springs on the motion of their
+            // contacts (their forces -k d), turning with the bodies.
+            let lat = self.grips_at(&ev, state);
             let mut grad_t = ev.grad;
             let mut kt = ev.stiffness;
-            for (i, gr) in lat.iter().enumerate() {
+            for (slot, gr) in lat.iter().enumerate() {
                 let Some(gr) = gr else { continue };
-                let d = state.lateral_m[i];
+                let d = state.slip_m[slot];
                 let mut geo = ZERO77;
-                let pk = ev.frames.point_at(gr.body, gr.at);
-                add_force_jacobian(&mut geo, &ev.frames, &pk, gr.dir * (-gr.k * d), true);
+                for &(_, body, at, dir) in gr.points() {
+                    let pk = ev.frames.point_at(body, at);
+                    add_force_jacobian(&mut geo, &ev.frames, &pk, dir * (-gr.k * d), true);
+                }
                 for a in 0..n {
                     grad_t[a] += gr.k * d * gr.row[a];
                     for b in 0..n {
@@ -574,13 +576,11 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 r[a] = -dot(&sp.null[a], &grad_s);
             }
             let drift = place_drift(&conds);
-            // The tangent stiffness: the energy's and the grips', less the
-            // reactions'.
-            let mut kl = ZERO77;
-            add_reaction_jacobian(&mut kl, model, &ev, &conds, &lambda);
+            // The tangent stiffness: the energy's and the grips' (the
+            // conditions of positions are fixed rows: no reaction term).
             for i in 0..n {
                 for j in 0..n {
-                    kt[i][j] = (kt[i][j] - kl[i][j]) / (sc[i] * sc[j]);
+                    kt[i][j] /= sc[i] * sc[j];
                 }
             }
             // In the allowed motions.
@@ -614,7 +614,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     ev,
                     conds,
                     lambda,
-                    lateral: lat,
+                    grips: lat,
                     stability: if k == 0 { f64::INFINITY } else { stability },
                     iterations: *iterations,
                 });
@@ -636,7 +636,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                         ev,
                         conds,
                         lambda,
-                        lateral: lat,
+                        grips: lat,
                         stability,
                         iterations: *iterations,
                     });
@@ -644,17 +644,40 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 return Err(self.ran_off(state, start));
             }
             // Conditions of positions (a placement, a held joint) not yet
-            // met: first the least step onto them that the other conditions
-            // allow (a Newton step on them, taken whole).
+            // met: the least step onto them, and with it the Newton step of
+            // the other motions for the forces that step brings (a joint
+            // led on by half a degree presses one front tyre into the
+            // ground: the body follows), taken whole.
             if drift > 1e-12 * l {
                 let mut step = ZERO7;
                 add_drift_correction(&mut step, &rows[..nr], &conds, &sp, n);
+                let kd = mul(&kt, &step, n);
+                let mut r2 = r;
+                for a in 0..k {
+                    r2[a] -= dot(&sp.null[a], &kd);
+                }
+                let y = if is_positive_definite(&sym, k) {
+                    lu_solve(&kr, &r2, k).unwrap_or(ZERO7)
+                } else {
+                    shifted_cholesky_solve(&sym, &r2, k).0
+                };
+                for a in 0..k {
+                    for i in 0..n {
+                        step[i] += y[a] * sp.null[a][i];
+                    }
+                }
+                let norm = libm::sqrt(dot(&step, &step));
+                if norm > TRUST * l {
+                    for x in step.iter_mut() {
+                        *x *= TRUST * l / norm;
+                    }
+                }
                 let raw: Vec7 = core::array::from_fn(|i| step[i] / sc[i]);
                 let trial = state.config.stepped(&raw, model.joint.is_some());
                 ev = self.eval(&trial, g)?;
-                for (i, gr) in lat.iter().enumerate() {
+                for (slot, gr) in lat.iter().enumerate() {
                     if let Some(gr) = gr {
-                        state.lateral_m[i] += dot(&gr.row, &raw);
+                        state.slip_m[slot] += dot(&gr.row, &raw);
                     }
                 }
                 state.config = trial;
@@ -721,12 +744,12 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     &neg,
                     n,
                 );
-                let lateral = self.lateral_at(&ev, state);
+                let grips = self.grips_at(&ev, state);
                 return Ok(Converged {
                     ev,
                     conds,
                     lambda,
-                    lateral,
+                    grips,
                     stability: f64::NAN,
                     iterations: *iterations,
                 });
@@ -750,26 +773,26 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         state: &mut State,
         g: DVec3,
         ev: &Eval,
-        lat: &[Option<LateralGrip>; 4],
+        lat: &[Option<Grip>; GRIPS],
         mut step: Vec7,
         slope: f64,
     ) -> Result<Eval, EquilibriumError> {
         let joint = self.model.joint.is_some();
         let scale_j = self.weight_n(g) * self.model.length_m;
         // The merit: the energy and the grips' springs.
-        let given = |step: &Vec7| -> [f64; 4] {
+        let given = |step: &Vec7| -> [f64; GRIPS] {
             core::array::from_fn(|i| match &lat[i] {
-                Some(gr) => state.lateral_m[i] + dot(&gr.row, step),
+                Some(gr) => state.slip_m[i] + dot(&gr.row, step),
                 None => 0.0,
             })
         };
-        let springs = |d: &[f64; 4]| -> f64 {
+        let springs = |d: &[f64; GRIPS]| -> f64 {
             lat.iter()
                 .zip(d)
                 .map(|(gr, d)| gr.as_ref().map_or(0.0, |gr| 0.5 * gr.k * d * d))
                 .sum()
         };
-        let merit0 = ev.energy_j + springs(&state.lateral_m);
+        let merit0 = ev.energy_j + springs(&state.slip_m);
         let mut last = None;
         let mut t = 1.0;
         for _ in 0..40 {
@@ -781,7 +804,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     let slack = 1e-12 * (merit0.abs() + scale_j);
                     if merit <= merit0 + 1e-4 * t * slope.min(0.0) + slack {
                         state.config = trial;
-                        state.lateral_m = d;
+                        state.slip_m = d;
                         return Ok(e2);
                     }
                     last = Some((trial, e2, d));
@@ -798,7 +821,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         match last {
             Some((c, e, d)) => {
                 state.config = c;
-                state.lateral_m = d;
+                state.slip_m = d;
                 Ok(e)
             }
             None => Err(EquilibriumError::NoNeighbour {
@@ -833,27 +856,22 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         let model = self.model;
         let ev = &done.ev;
         // Each tyre's ground force: its spring's (along the ground's
-        // normals) and its tangential conditions' reactions.
+        // normals) and its grips'.
         let mut force: [DVec3; 4] = core::array::from_fn(|i| ev.tyres[i].normal_force_n());
         let mut joint_torque_nm = 0.0;
         for (k, src) in done.conds.source[..done.conds.rows.len()]
             .iter()
             .enumerate()
         {
-            let l = done.lambda[k];
-            match *src {
-                Source::Tyre { tyre, dir, .. } => force[tyre] += dir * l,
-                Source::Differential { axle, dirs, .. } => {
-                    force[2 * axle] += dirs[0] * l;
-                    force[2 * axle + 1] += dirs[1] * l;
-                }
-                Source::Joint(_) => joint_torque_nm = l,
-                Source::Place(_) => {}
+            if let Source::Joint(_) = src {
+                joint_torque_nm = done.lambda[k];
             }
         }
-        for (i, gr) in done.lateral.iter().enumerate() {
+        for (slot, gr) in done.grips.iter().enumerate() {
             if let Some(gr) = gr {
-                force[i] += gr.dir * (-gr.k * state.lateral_m[i]);
+                for &(tyre, _, _, dir) in gr.points() {
+                    force[tyre] += dir * (-gr.k * state.slip_m[slot]);
+                }
             }
         }
         let mut loads_n = [0.0; 4];

@@ -68,7 +68,11 @@ fn a_rigid_tractor_tips_at_the_closed_form_at_every_heading() {
             let want = static_overturn(&st, h).unwrap();
             let edge_at = |d: f64| static_overturn(&st, h + d.to_radians()).unwrap().edge;
             let corner = edge_at(-8.0) != want.edge || edge_at(8.0) != want.edge;
-            let tol = if corner { CORNER_TOL } else { ANGLE_TOL };
+            let tol = if corner {
+                CORNER_TOL
+            } else {
+                ANGLE_TOL + GIVE_YAW
+            };
             if corner {
                 corners.push((deg(h), deg(got - want.angle_rad)));
             }
@@ -83,6 +87,13 @@ fn a_rigid_tractor_tips_at_the_closed_form_at_every_heading() {
     }
     eprintln!("near a corner (heading, deviation deg): {corners:?}");
 }
+
+/// The tyres' sideways give turns a vehicle on an oblique slope by up to
+/// about the give (1e-4 rad, as the grips at either axle stretch by
+/// different amounts), which turns the heading the slope is tilted at by
+/// as much: the tip moves by its slope in the heading, below one (measured
+/// 0.0035 degree on the articulated tractor at 46 degrees).
+const GIVE_YAW: f64 = tipover::mechanics::LATERAL_GIVE;
 
 /// See [`a_rigid_tractor_tips_at_the_closed_form_at_every_heading`], rad.
 const CORNER_TOL: f64 = 0.07 * std::f64::consts::PI / 180.0;

@@ -9,18 +9,15 @@
 //! - normal: each tyre two springs at its segment's ends, k / 2 each, k
 //!   deflecting `RIGID_DEFLECTION` of the vehicle's size under a quarter of
 //!   the weight;
-//! - sideways: a spring per tyre, its static load over 1e-4 of the size;
-//! - braked, along the wheel: held (here a spring a thousand times the
-//!   normal one);
-//! - differential: the sum of the axle's two fore-aft displacements held
-//!   alike; two axles' such conditions both stop the vehicle rolling
-//!   forward, and share that by the lesser load of each axle's two tyres
-//!   (the spring scaled by it);
+//! - the grips, springs of the tyre's static load over the give (1e-4 of
+//!   the size sideways, a tenth of that along): sideways at each tyre;
+//!   along a braked one; on the sum of an open differential's two wheels'
+//!   motions along, a quarter of the two tyres' together;
 //! - the forces along the wheels act where the tyres bear, at their
-//!   centres of pressure.
+//!   centres of pressure;
+//! - a tyre off the ground holds nothing.
 //!
-//! The shares and the centres of pressure come from the loads: solved to a
-//! fixed point.
+//! The centres of pressure come from the loads: solved to a fixed point.
 //!
 //! Until a wheel lifts, the loads follow from the gravity. The first lift
 //! is where one of them first reaches zero. A joint passes sideways forces,
@@ -28,7 +25,10 @@
 //! how that force is shared: the sideways springs decide it.
 
 use glam::DVec3;
-use tipover::mechanics::{ContactSpec, EventKind, Wheels, LATERAL_GIVE};
+use tipover::mechanics::{ContactSpec, EventKind, Wheels, ALONG_GIVE, LATERAL_GIVE};
+
+/// The grips' give along over across.
+const ALONG_RATIO: f64 = ALONG_GIVE / LATERAL_GIVE;
 use tipover::scenarios::tilt::{tilt, tilted_gravity};
 use tipover::vehicle::Vehicle;
 
@@ -102,21 +102,35 @@ impl Linear {
         (hi.x - lo.x).max(hi.y - lo.y)
     }
 
-    /// Normal loads under the effective gravity `g` (m/s^2), N: the static
-    /// ones first (for the sideways springs), then, with the braked wheels'
-    /// shares by load, to a fixed point.
+    /// Normal loads under the effective gravity `g` (m/s^2), N.
     fn loads(&self, g: DVec3) -> [f64; 4] {
-        let weight: f64 = self.masses.iter().map(|m| m.1).sum::<f64>() * tipover::STANDARD_GRAVITY_M_S2;
-        let level = self.solve(DVec3::new(0.0, 0.0, -tipover::STANDARD_GRAVITY_M_S2), [weight / 4.0; 4], [1.0; 4], [0.0; 4]).0;
-        // Damped: each pass moves the shares and the centres of pressure
-        // half way to the new ones.
-        let (mut n, mut cop) = (level, [0.0; 4]);
+        self.loads_from(g, [0.0; 4]).0
+    }
+
+    /// Normal loads under `g`, N, and the tyres' centres of pressure (y
+    /// from each one's centre), starting from the centres `cop`: the static
+    /// loads first (for the grips), then, damped, each pass moving the
+    /// centres half way to the new ones, to a fixed point.
+    fn loads_from(&self, g: DVec3, cop: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        let weight: f64 =
+            self.masses.iter().map(|m| m.1).sum::<f64>() * tipover::STANDARD_GRAVITY_M_S2;
+        let level = self
+            .solve(
+                DVec3::new(0.0, 0.0, -tipover::STANDARD_GRAVITY_M_S2),
+                [weight / 4.0; 4],
+                [0.0; 4],
+            )
+            .0;
+        let (mut n, mut cop) = (level, cop);
         for _ in 0..200 {
-            let (next, ends) = self.solve(g, level, n.map(|x| x.max(1e-9 * weight) / (weight / 4.0)), cop);
+            let (next, ends) = self.solve(g, level, cop);
             if next.iter().any(|x| x.is_nan()) {
-                return next;
+                return (next, cop);
             }
-            let change = next.iter().zip(&n).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            let change = next
+                .iter()
+                .zip(&n)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             let new_cop: [f64; 4] = core::array::from_fn(|i| {
                 let (a, b) = (ends[2 * i], ends[2 * i + 1]);
                 if a + b > 0.0 {
@@ -125,35 +139,53 @@ impl Linear {
                     0.0
                 }
             });
-            let moved = new_cop.iter().zip(&cop).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            let moved = new_cop
+                .iter()
+                .zip(&cop)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
             if change < 1e-9 * weight && moved < 1e-12 {
-                return next;
+                return (next, new_cop);
             }
-            n = core::array::from_fn(|i| 0.5 * (n[i] + next[i]));
+            n = next;
             cop = core::array::from_fn(|i| 0.5 * (cop[i] + new_cop[i]));
         }
-        [f64::NAN; 4]
+        ([f64::NAN; 4], cop)
     }
 
-    /// One solve: sideways springs from the `static_n` loads, braked
-    /// shares scaled by `share`, forces along the wheels at `cop` (y from
-    /// each tyre's centre); each end spring bears only while pressed (an
-    /// active set over the ends). The loads and the ends' loads.
-    fn solve(&self, g: DVec3, static_n: [f64; 4], share: [f64; 4], cop: [f64; 4]) -> ([f64; 4], [f64; 8]) {
+    /// One solve: grips from the `static_n` loads, forces along the wheels
+    /// at `cop` (y from each tyre's centre); each end spring bears only
+    /// while pressed (an active set over the ends). The loads and the ends'
+    /// loads.
+    fn solve(&self, g: DVec3, static_n: [f64; 4], cop: [f64; 4]) -> ([f64; 4], [f64; 8]) {
         let mut bearing = [true; 8];
         for _ in 0..64 {
-            let (loads, ends) = self.solve_with(g, static_n, share, cop, &bearing);
-            let weight: f64 = self.masses.iter().map(|m| m.1).sum::<f64>() * tipover::STANDARD_GRAVITY_M_S2;
-            let k_half = weight / 4.0 / (tipover::mechanics::model::RIGID_DEFLECTION * self.size()) / 2.0;
+            let (loads, ends) = self.solve_with(g, static_n, cop, &bearing);
+            let weight: f64 =
+                self.masses.iter().map(|m| m.1).sum::<f64>() * tipover::STANDARD_GRAVITY_M_S2;
+            let k_half =
+                weight / 4.0 / (tipover::mechanics::model::RIGID_DEFLECTION * self.size()) / 2.0;
             // One end at a time: the most stretched of those bearing lets
             // go; else the most pressed of those off bears.
-            let worst = (0..8).filter(|&e| bearing[e] && ends[e] < 0.0).min_by(|&a, &b| ends[a].total_cmp(&ends[b]));
-            let back = (0..8).filter(|&e| !bearing[e] && ends[e] > 0.0).max_by(|&a, &b| ends[a].total_cmp(&ends[b]));
+            let worst = (0..8)
+                .filter(|&e| bearing[e] && ends[e] < 0.0)
+                .min_by(|&a, &b| ends[a].total_cmp(&ends[b]));
+            let back = (0..8)
+                .filter(|&e| !bearing[e] && ends[e] > 0.0)
+                .max_by(|&a, &b| ends[a].total_cmp(&ends[b]));
             match (worst, back) {
                 (Some(e), _) => bearing[e] = false,
                 (None, Some(e)) => bearing[e] = true,
                 (None, None) => {
-                    return (loads, core::array::from_fn(|e| if bearing[e] { k_half * ends[e].max(0.0) } else { 0.0 }));
+                    return (
+                        loads,
+                        core::array::from_fn(|e| {
+                            if bearing[e] {
+                                k_half * ends[e].max(0.0)
+                            } else {
+                                0.0
+                            }
+                        }),
+                    );
                 }
             }
         }
@@ -168,11 +200,11 @@ impl Linear {
         &self,
         g: DVec3,
         static_n: [f64; 4],
-        share: [f64; 4],
         cop: [f64; 4],
         bearing: &[bool; 8],
     ) -> ([f64; 4], [f64; 8]) {
-        let weight: f64 = self.masses.iter().map(|m| m.1).sum::<f64>() * tipover::STANDARD_GRAVITY_M_S2;
+        let weight: f64 =
+            self.masses.iter().map(|m| m.1).sum::<f64>() * tipover::STANDARD_GRAVITY_M_S2;
         let l = self.size();
         let k_normal = weight / 4.0 / (tipover::mechanics::model::RIGID_DEFLECTION * l);
         // Springs: (end if normal, stiffness, row).
@@ -181,17 +213,29 @@ impl Linear {
             let body = i / 2;
             for (e, s) in [-0.5, 0.5].into_iter().enumerate() {
                 let end = c + DVec3::Y * (s * self.widths[i]);
-                let k = if bearing[2 * i + e] { k_normal / 2.0 } else { 0.0 };
+                let k = if bearing[2 * i + e] {
+                    k_normal / 2.0
+                } else {
+                    0.0
+                };
                 springs.push((Some(2 * i + e), k, self.row(body, end, DVec3::Z)));
             }
             // A tyre off the ground holds nothing.
             if !(bearing[2 * i] || bearing[2 * i + 1]) {
                 continue;
             }
-            springs.push((None, static_n[i] / (self.give * l), self.row(body, c, DVec3::Y)));
+            springs.push((
+                None,
+                static_n[i] / (self.give * l),
+                self.row(body, c, DVec3::Y),
+            ));
             if self.wheels[body] == Wheels::Braked {
                 let at = c + DVec3::Y * cop[i];
-                springs.push((None, 1e3 * k_normal, self.row(body, at, DVec3::X)));
+                springs.push((
+                    None,
+                    static_n[i] / (self.give * ALONG_RATIO * l),
+                    self.row(body, at, DVec3::X),
+                ));
             }
         }
         for axle in 0..2 {
@@ -200,8 +244,9 @@ impl Linear {
                 let at = |i: usize| self.contacts[i] + DVec3::Y * cop[i];
                 let a = self.row(axle, at(2 * axle), DVec3::X);
                 let b = self.row(axle, at(2 * axle + 1), DVec3::X);
-                let share = share[2 * axle].min(share[2 * axle + 1]);
-                springs.push((None, 1e3 * k_normal * share, a.iter().zip(&b).map(|(x, y)| x + y).collect()));
+                let k = 0.25 * (static_n[2 * axle] + static_n[2 * axle + 1])
+                    / (self.give * ALONG_RATIO * l);
+                springs.push((None, k, a.iter().zip(&b).map(|(x, y)| x + y).collect()));
             }
         }
         let mut k = vec![vec![0.0; 7]; 7];
@@ -238,31 +283,28 @@ impl Linear {
 
     /// Where tyre `i` lifts along the tilt at `heading` (rad), bracketed:
     /// the last tilt with its load above zero and the first with it zero
-    /// (the others bear or not as their ends say), by a scan of a quarter
-    /// degree, then of a hundredth. Where no set of bearing ends is
-    /// consistent (the vehicle rocks: a tyre lets go and the vehicle falls
-    /// back onto it; or the shares' fixed point does not settle, as the
-    /// lifting tyre's share goes to zero with it) the tilt tells nothing:
-    /// the bracket spans it.
+    /// (the others bear or not as their ends say), followed in steps of a
+    /// twentieth of a degree, each starting from the last one's centres of
+    /// pressure. Where no set of bearing ends is consistent (the vehicle
+    /// rocks: a tyre lets go and the vehicle falls back onto it) the tilt
+    /// tells nothing: the bracket spans it.
     fn lift(&self, heading: f64, i: usize) -> Option<(f64, f64)> {
         let path = tilted_gravity(glam::DVec2::X, heading);
-        let scan = |from: f64, to: f64, step: f64| -> Option<(f64, f64)> {
-            let mut last = from;
-            let mut a = from;
-            while a <= to + 1e-12 {
-                let l = self.loads(path(a))[i];
-                if l <= 0.0 {
-                    return Some((last, a));
-                }
-                if l > 0.0 {
-                    last = a;
-                }
-                a += step;
+        let step = 0.05f64.to_radians();
+        let (mut last, mut cop) = (0.0, [0.0; 4]);
+        let mut a = 0.0;
+        while a <= 80f64.to_radians() {
+            let (l, c) = self.loads_from(path(a), cop);
+            if l[i] <= 0.0 {
+                return Some((last, a));
             }
-            None
-        };
-        let (before, at) = scan(0.0, 80f64.to_radians(), 0.25f64.to_radians())?;
-        scan(before, at, 0.01f64.to_radians())
+            if l[i] > 0.0 {
+                last = a;
+                cop = c;
+            }
+            a += step;
+        }
+        None
     }
 }
 
@@ -285,11 +327,17 @@ const GIVE_TOL: f64 = 0.06 * std::f64::consts::PI / 180.0;
 /// here within 2 % of the weight at either end of the bracket.
 fn check(v: &Vehicle, linear: &Linear, headings: &[f64]) {
     let contacts = ContactSpec::defaults(v);
-    let weight: f64 = linear.masses.iter().map(|m| m.1).sum::<f64>() * tipover::STANDARD_GRAVITY_M_S2;
+    let weight: f64 =
+        linear.masses.iter().map(|m| m.1).sum::<f64>() * tipover::STANDARD_GRAVITY_M_S2;
     for &heading_deg in headings {
         let h = heading_deg.to_radians();
         let lifts: Vec<Option<(f64, f64)>> = (0..4).map(|i| linear.lift(h, i)).collect();
-        let Some((lo, hi)) = lifts.iter().flatten().copied().min_by(|x, y| x.1.total_cmp(&y.1)) else {
+        let Some((lo, hi)) = lifts
+            .iter()
+            .flatten()
+            .copied()
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+        else {
             continue;
         };
         let path = tilted_gravity(glam::DVec2::X, h);
