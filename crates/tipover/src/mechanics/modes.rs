@@ -108,8 +108,9 @@ impl ModeMeasures {
 const ENDS: usize = 8;
 /// A loaded end whose velocity along its normal in a unit mode (m per
 /// radian over the vehicle's length) is above minus this lifts or stays:
-/// rounding apart.
-const STILL: f64 = 1e-9;
+/// ten times the rigid contacts' deflection over the vehicle's size, by
+/// which the ends of a support that would be a plane are off it.
+const STILL: f64 = 1e-5;
 /// Indices this close (relative) are equal: rounding apart.
 const SI_TIE: f64 = 1e-9;
 /// An end that stays in touch in a unit mode and moves across its wheel
@@ -358,27 +359,45 @@ impl<'a> Modes<'a> {
                 let beta = end.n.dot(axis.cross(r)) * if body == 0 { 1.0 } else { -1.0 };
                 num += alpha * beta;
                 den += beta * beta;
-                // alpha + qdot beta >= 0.
+                // alpha + qdot beta >= -STILL l (it lifts or stays).
+                let tol = STILL * self.model.length_m;
                 if beta > 0.0 {
-                    lo = lo.max(-alpha / beta);
+                    lo = lo.max((-tol - alpha) / beta);
                 } else if beta < 0.0 {
-                    hi = hi.min(-alpha / beta);
-                } else if alpha < -STILL * self.model.length_m {
+                    hi = hi.min((-tol - alpha) / beta);
+                } else if alpha < -tol {
                     lo = f64::INFINITY;
                 }
             }
-            if !(lo <= hi + STILL) {
-                continue;
-            }
+            // No swing keeps every end of the other body up: on uneven ground
+            // it keeps one tyre and lifts the other, its axis tilted from
+            // the line to the joint by about the ground's slope there. The
+            // least-squares swing stands for it where the ends it presses
+            // in go down at a tenth of the rate the lifting ones rise.
+            let exact = lo <= hi;
             let qdot = if den > 0.0 {
-                (-num / den).clamp(lo, hi.max(lo))
+                if exact {
+                    (-num / den).clamp(lo, hi)
+                } else {
+                    -num / den
+                }
             } else {
                 0.0
             };
             let w0 = if body == 0 { wb } else { wb - axis * qdot };
             // The joint's point stays where it is: both bodies turn about it.
             let vel = |b: usize, p: DVec3| self.velocity(b, p, w0, j, qdot);
-            if !self.lifts(vel, &[k]) {
+            let slack = if exact {
+                0.0
+            } else {
+                let rise = self.ends[..self.count]
+                    .iter()
+                    .filter(|e| e.body == body)
+                    .map(|e| e.n.dot(vel(body, e.p)))
+                    .fold(0.0f64, f64::max);
+                0.1 * rise
+            };
+            if !self.lifts_within(vel, &[k], 1 - body, slack) {
                 continue;
             }
             // Body `body` must lift its own other ends: a real tip of it.
@@ -409,6 +428,18 @@ impl<'a> Modes<'a> {
     /// motion `vel` (and at least one lifts), and one that stays does not
     /// slide across its wheel (nor along a braked one).
     fn lifts(&self, vel: impl Fn(usize, DVec3) -> DVec3, kept: &[usize]) -> bool {
+        self.lifts_within(vel, kept, 0, 0.0)
+    }
+
+    /// [`Self::lifts`], the ends of body `other` allowed to go down at up
+    /// to `slack` (and then neither lifting nor held to not sliding).
+    fn lifts_within(
+        &self,
+        vel: impl Fn(usize, DVec3) -> DVec3,
+        kept: &[usize],
+        other: usize,
+        slack: f64,
+    ) -> bool {
         let tol = STILL * self.model.length_m;
         let mut any = false;
         for (i, end) in self.ends[..self.count].iter().enumerate() {
@@ -417,6 +448,9 @@ impl<'a> Modes<'a> {
             }
             let v = vel(end.body, end.p);
             let vn = end.n.dot(v);
+            if slack > 0.0 && end.body == other && vn < tol && vn > -slack {
+                continue;
+            }
             if vn < -tol {
                 return false;
             }

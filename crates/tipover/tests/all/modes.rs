@@ -358,23 +358,3 @@ fn an_oscillating_articulated_tractor_tips_over_its_axles() {
         check(&model, &eq, g, 1e-9, &format!("waves, heading {k}"));
     }
 }
-
-#[test]
-fn tmp_waves() {
-    let v = shipped("examples/articulated-oscillating.toml");
-    let sprung = ContactSpec {
-        stiffness_n_m: [Some(2e5); 4],
-        ..ContactSpec::defaults(&v)
-    };
-    let model = Model::new(&v, v.straight(), &sprung).unwrap();
-    let heights = wavy(0.05);
-    let field = HeightField::new(DVec2::splat(-8.0), DVec2::splat(0.25), 65, 65, &heights).unwrap();
-    let g = DVec3::new(0.0, 0.0, -G);
-    let eq = lowered(&model, &field, 0.0).unwrap();
-    println!(
-        "comp {:?} endloads {:?} normals {:?} stop {}",
-        eq.compression_m, eq.end_loads_n, eq.end_normals, eq.at_stop
-    );
-    let m = Modes::new(&model, &eq, g);
-    println!("{:?}", m.measures());
-}
