@@ -178,6 +178,51 @@ def platform(
     angle in degrees), ``outcome`` ("tip", "rolls-away", "held-by-friction"
     or "stable") and ``overturn_deg`` (None unless it tips)."""
 
+def dynamic(
+    vehicle: Vehicle,
+    scenario: str,
+    slope: Optional[float] = None,
+    speed: Optional[float] = None,
+    height: Optional[float] = None,
+    side: str = "left",
+    duration: Optional[float] = None,
+    dt: float = 5e-4,
+    rate_hz: Optional[float] = None,
+    imu_at: Optional[tuple[float, float, float]] = None,
+) -> dict[str, Any]:
+    """A scenario of the dynamic model (``tipover dynamic``, MODEL section
+    11): ``scenario`` "roll", "drop", "bump" or "tilt-ramp"; ``slope``
+    degrees (-60 to 60; roll 0; tilt-ramp the final slope, default 45);
+    ``speed`` m/s (bump, 0.1 to 20, default 4); ``height`` m (drop depth or
+    bump height, 0 to 5; needed for those); ``side`` "left" (uphill) or
+    "right"; ``duration`` s; ``dt`` s (1e-6 to 0.01, checked against the
+    vehicle's stiffest rate); ``rate_hz`` samples a second (default 1000);
+    ``imu_at`` (x, y, z) m in the (rear) body's frame.
+
+    Arrays of the n samples: ``t_s``, ``slope_deg``, ``roll_deg``,
+    ``pitch_deg``, ``yaw_deg``, ``world_roll_deg``, ``joint_deg``,
+    ``joint_rate_deg_s``, ``position_m`` (n, 3), ``velocity_m_s`` (n, 3),
+    ``speed_m_s``, ``point_normal_n`` (n, 8), ``wheel_normal_n`` (n, 4),
+    ``wheel_lateral_n`` (n, 4), ``ltr_rear``, ``ltr_front``, ``ltr``,
+    ``stop_torque_n_m``, ``kinetic_j``, ``potential_j``, ``dissipated_j``,
+    ``ground_work_j``, ``imu_specific_force_m_s2`` (n, 3, m/s^2) and
+    ``imu_rate_rad_s`` (n, 3); ``summary`` (the fields of ``tipover dynamic
+    --summary json``) and ``notes`` (estimates for fields not given)."""
+
+def critical(
+    vehicle: Vehicle,
+    scenario: str,
+    slopes: Sequence[float],
+    speeds: Optional[Sequence[float]] = None,
+    side: str = "left",
+    dt: float = 5e-4,
+) -> dict[str, npt.NDArray[Any]]:
+    """Critical heights of a "drop" or a "bump" (``tipover dynamic
+    critical``): doubling from 0.05 m, then bisection to 2 mm. Arrays of
+    shape (len(slopes), len(speeds)): ``critical_m`` (NaN: no overturn up to
+    3.2 m), ``lo_m``, ``hi_m``, ``runs``; with ``slope_deg`` and
+    ``speed_m_s``. At most 400 cells, on all cores."""
+
 class MonitorOutput:
     """The monitor's answer for one sample (None: no value yet)."""
 
@@ -280,3 +325,74 @@ def riskmap_block(
     bit, so a map computed block by block with that overlap equals the
     whole one (examples/python/riskmap_dask.py)."""
 
+
+# Test-station procedures (``tipover check``, MODEL section 14). Each
+# returns the CLI's JSON document as a dictionary, with the same keys:
+# ``procedure``, ``document``, ``clause`` and ``clause_status`` (what was
+# found of the clause's text), the results, ``verdict``, ``inputs`` and
+# ``notes`` (the CLI's warnings); numbers unrounded, where the CLI rounds
+# them. Raises ValueError naming the bad argument, or the vehicle file's
+# missing field and the procedure.
+
+def check_cog(
+    wheelbase_m: float,
+    raised_front_m: float,
+    raised_rear_n: float,
+    loaded_radius_m: float,
+    level_front_n: Optional[float] = None,
+    level_rear_n: Optional[float] = None,
+    *,
+    front_loaded_radius_m: Optional[float] = None,
+    level_wheels_n: Optional[Sequence[float]] = None,
+    front_track_m: Optional[float] = None,
+    rear_track_m: Optional[float] = None,
+    scale_resolution_n: float = 0.0,
+    lift_sd_m: float = 0.0,
+) -> dict[str, Any]:
+    """The centre of gravity from axle weighing (``tipover check cog``):
+    loads in N on level ground (axles, or ``level_wheels_n`` rear left,
+    rear right, front left, front right with both tracks in m) and the rear
+    axle's with the front wheels lifted ``raised_front_m`` on blocks.
+    Returns ``forward_m`` from the rear axle centre, ``height_m`` above the
+    ground, ``left_m`` (per-wheel loads), each with its ``*_sd_m`` from the
+    scale's resolution (N) and the lift's sd (m), ``lift_deg``,
+    ``lift_too_small`` (the height's sd above 10 mm) and
+    ``lift_for_max_sd_m`` (the lift that would make it 10 mm)."""
+
+def check_ballast(
+    vehicle: Vehicle,
+    *,
+    rear_mass_kg: Optional[float] = None,
+    rear_distance_m: Optional[float] = None,
+    front_mass_kg: Optional[float] = None,
+    front_distance_m: Optional[float] = None,
+    front_ballast_distance_m: Optional[float] = None,
+    rear_ballast_distance_m: Optional[float] = None,
+) -> dict[str, Any]:
+    """Ballast and axle loads with implements, as the operator manuals give
+    it (``tipover check ballast``; a conventional tractor; implements from
+    the arguments or the file's ``[[mass]]`` entries): ``front_axle_share``,
+    ``min_front_ballast_kg`` (front axle at least 20 % of the unladen mass),
+    ``min_rear_ballast_kg`` (rear axle 45 %), the actual loads in kg,
+    ``checks`` against the file's permitted loads and tyre capacities, and
+    ``verdict``."""
+
+def check_lateral(
+    vehicle: Vehicle,
+    threshold_deg: float = 38.0,
+    tyre_stiffness: Optional[Sequence[float]] = None,
+) -> dict[str, Any]:
+    """The codes' lateral stability test (``tipover check lateral``): per
+    side downhill the platform's angle at overturn (degrees) against
+    ``threshold_deg``, the static overturning angle as tipover reads ISO
+    16231-2, their difference, and the angle on each tyre stiffness (N/m,
+    at most 4; None: 1e6 and 2e5)."""
+
+def check_rolling(
+    vehicle: Vehicle, restitution: float = 0.2, allowance_m: float = 0.2
+) -> dict[str, Any]:
+    """The codes' non-continuous rolling calculation on a slope of 1 in 1.5
+    (``tipover check rolling``): per side downhill ``rolling``
+    ("continuous" or "non-continuous"), ``impacts`` (angular velocity in
+    rad/s and kinetic energy in J before and after each), and
+    ``energy_margin_j``."""

@@ -2,7 +2,7 @@
 //! (`tipover-app`), whose requests check the arguments and whose sweeps
 //! compute, as for the `tipover` command line; so the numbers are the
 //! CLI's. One module a topic: [`vehicle`], [`circle`], [`tilt`],
-//! [`platform`], [`monitor`], [`terrain`].
+//! [`platform`], [`monitor`], [`terrain`], [`check`].
 //!
 //! Angles enter and leave in degrees (as in the CLI and the vehicle files);
 //! inside, everything is SI. Heavy work releases the GIL and runs on
@@ -18,7 +18,9 @@ use pyo3::types::{PyComplex, PyTuple};
 use tipover_app::codes;
 use tipover_app::RequestError;
 
+mod check;
 mod circle;
+mod dynamic;
 mod monitor;
 mod platform;
 mod terrain;
@@ -154,6 +156,8 @@ fn tipover(m: &Bound<'_, PyModule>) -> PyResult<()> {
     platform::register(m)?;
     monitor::register(m)?;
     terrain::register(m)?;
+    dynamic::register(m)?;
+    check::register(m)?;
     m.add("EDGE_NAMES", PyTuple::new(py, codes::EDGE_NAMES)?)?;
     m.add("SUPPORT_NAMES", PyTuple::new(py, codes::SUPPORT_NAMES)?)?;
     m.add("PART_NAMES", PyTuple::new(py, codes::PART_NAMES)?)?;

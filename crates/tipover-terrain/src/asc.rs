@@ -7,11 +7,10 @@
 //!
 //! The values are read a token at a time, so memory is the heights alone.
 
-use std::fs::File;
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 
-use crate::dem::{check_size, Crs, Dem, DemBuilder, DemError, Georef};
+use crate::dem::{check_file_holds, check_size, Crs, Dem, DemBuilder, DemError, Georef};
 use crate::geotiff::ReadOptions;
 
 /// Longest token (a number or a header word), bytes.
@@ -19,178 +18,224 @@ const MAX_TOKEN: usize = 64;
 /// Largest `.prj`, bytes.
 const MAX_PRJ_BYTES: u64 = 64 << 10;
 
-/// Read an ESRI ASCII grid.
+/// Read an ESRI ASCII grid, with the `.prj` beside it if there is one.
 pub fn read(path: &Path, options: ReadOptions) -> Result<Dem, DemError> {
-    let name = path.display().to_string();
-    let io = |source| DemError::Io {
-        file: name.clone(),
-        source,
-    };
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if !meta.is_file() {
-        return Err(DemError::format(
-            &name,
-            "not a regular file (a folder, device or pipe)",
-        ));
-    }
+    let f = crate::dem::open(path)?;
+    let prj = read_prj(path, &f.name)?;
+    let prj = prj.as_ref().map(|(name, wkt)| Prj { name, wkt });
+    read_from(&f.name, BufReader::new(f.file), f.len, prj, options)
+}
+
+/// A `.prj` as read: its name (for messages) and its WKT.
+#[derive(Clone, Copy, Debug)]
+pub struct Prj<'a> {
+    /// The file's name.
+    pub name: &'a str,
+    /// Its text.
+    pub wkt: &'a str,
+}
+
+/// Read an ESRI ASCII grid of `len` bytes from `reader`, named `name` in
+/// errors, its CRS from `prj` (without one, coordinates are metres).
+pub fn read_from<R: BufRead>(
+    name: &str,
+    reader: R,
+    len: u64,
+    prj: Option<Prj<'_>>,
+    options: ReadOptions,
+) -> Result<Dem, DemError> {
     let mut t = Tokens {
-        r: BufReader::new(File::open(path).map_err(io)?),
+        r: reader,
         line: 1,
+        pos: 0,
+        start: 0,
     };
+    let (header, first_value) = read_header(&mut t, name)?;
+    // Where the values start: the first one was just read.
+    let values_at = t.start;
+    let grid = Grid::of(name, &header, prj)?;
+    let (cols, rows) = (grid.cols as u64, grid.rows as u64);
+    check_size(name, cols, rows, options.max_cells)?;
+    // Each value takes a character and a separator (the last none).
+    check_file_holds(
+        name,
+        cols,
+        rows,
+        values_at + 2 * cols * rows - 1,
+        len,
+        "the header and a digit and a space a value",
+    )?;
+    grid.georef.check(name, grid.cols, grid.rows)?;
+    let b = read_values(&mut t, name, first_value, &grid)?;
+    b.finish(name, grid.georef, grid.nodata)
+}
+
+/// The header's (key in lower case, value) pairs, and the first value's
+/// token after them.
+fn read_header<R: BufRead>(
+    t: &mut Tokens<R>,
+    name: &str,
+) -> Result<(Vec<(String, f64)>, String), DemError> {
     let mut header: Vec<(String, f64)> = Vec::new();
-    let first_value;
     loop {
-        let Some(tok) = t.next(&name)? else {
-            return Err(DemError::format(&name, "ends inside the header"));
+        let Some(tok) = t.next(name)? else {
+            return Err(DemError::format(name, "ends inside the header"));
         };
-        if tok.starts_with(|c: char| c.is_ascii_alphabetic()) {
-            let key = tok.to_ascii_lowercase();
-            let Some(v) = t.next(&name)? else {
+        if !tok.starts_with(|c: char| c.is_ascii_alphabetic()) {
+            return Ok((header, tok));
+        }
+        let key = tok.to_ascii_lowercase();
+        let Some(v) = t.next(name)? else {
+            return Err(DemError::format(
+                name,
+                format!("header `{tok}` has no value"),
+            ));
+        };
+        let v: f64 = v.parse().map_err(|_| {
+            DemError::format(
+                name,
+                format!(
+                    "line {}: header `{tok}` value {v:?} is not a number",
+                    t.line
+                ),
+            )
+        })?;
+        if header.len() > 16 {
+            return Err(DemError::format(
+                name,
+                "the header has more than 16 entries",
+            ));
+        }
+        header.push((key, v));
+    }
+}
+
+/// What the header says: the size, the georeferencing, the nodata value.
+struct Grid {
+    cols: usize,
+    rows: usize,
+    georef: Georef,
+    nodata: Option<f64>,
+}
+
+impl Grid {
+    fn of(name: &str, header: &[(String, f64)], prj: Option<Prj<'_>>) -> Result<Grid, DemError> {
+        let get = |k: &str| header.iter().find(|(key, _)| key == k).map(|(_, v)| *v);
+        let count = |k: &str| -> Result<usize, DemError> {
+            let v =
+                get(k).ok_or_else(|| DemError::format(name, format!("the header has no `{k}`")))?;
+            if !(v >= 0.0 && v.fract() == 0.0 && v <= 1e12) {
                 return Err(DemError::format(
-                    &name,
-                    format!("header `{tok}` has no value"),
-                ));
-            };
-            let v: f64 = v.parse().map_err(|_| {
-                DemError::format(
-                    &name,
-                    format!(
-                        "line {}: header `{tok}` value {v:?} is not a number",
-                        t.line
-                    ),
-                )
-            })?;
-            if header.len() > 16 {
-                return Err(DemError::format(
-                    &name,
-                    "the header has more than 16 entries",
+                    name,
+                    format!("`{k}` {v} is not a whole number of cells"),
                 ));
             }
-            header.push((key, v));
-        } else {
-            first_value = tok;
-            break;
-        }
-    }
-    let get = |k: &str| header.iter().find(|(key, _)| key == k).map(|(_, v)| *v);
-    let need =
-        |k: &str| get(k).ok_or_else(|| DemError::format(&name, format!("the header has no `{k}`")));
-    let count = |k: &str| -> Result<u64, DemError> {
-        let v = need(k)?;
-        if !(v >= 0.0 && v.fract() == 0.0 && v <= 1e12) {
+            Ok(v as usize)
+        };
+        let (cols, rows) = (count("ncols")?, count("nrows")?);
+        let (dx, dy) = match (get("cellsize"), get("dx"), get("dy")) {
+            (Some(c), _, _) => (c, c),
+            (None, Some(dx), Some(dy)) => (dx, dy),
+            _ => {
+                return Err(DemError::format(
+                    name,
+                    "the header has no `cellsize` (nor `dx` and `dy`)",
+                ))
+            }
+        };
+        if !(dx.is_finite() && dy.is_finite() && dx > 0.0 && dy > 0.0) {
             return Err(DemError::format(
-                &name,
-                format!("`{k}` {v} is not a whole number of cells"),
+                name,
+                format!("cell size {dx} x {dy} must be positive"),
             ));
         }
-        Ok(v as u64)
-    };
-    let (cols, rows) = (count("ncols")?, count("nrows")?);
-    check_size(&name, cols, rows, options.max_cells)?;
-    let (dx, dy) = match (get("cellsize"), get("dx"), get("dy")) {
-        (Some(c), _, _) => (c, c),
-        (None, Some(dx), Some(dy)) => (dx, dy),
-        _ => {
+        // The lower-left corner or centre, and which.
+        let corner = |corner: &str, centre: &str| match (get(corner), get(centre)) {
+            (Some(v), _) => Ok((v, false)),
+            (None, Some(v)) => Ok((v, true)),
+            _ => Err(DemError::format(
+                name,
+                format!("missing georeferencing: the header has no `{corner}` or `{centre}`"),
+            )),
+        };
+        let (x_ll, x_centre) = corner("xllcorner", "xllcenter")?;
+        let (y_ll, y_centre) = corner("yllcorner", "yllcenter")?;
+        if !(x_ll.is_finite() && y_ll.is_finite()) {
             return Err(DemError::format(
-                &name,
-                "the header has no `cellsize` (nor `dx` and `dy`)",
-            ))
-        }
-    };
-    if !(dx.is_finite() && dy.is_finite() && dx > 0.0 && dy > 0.0) {
-        return Err(DemError::format(
-            &name,
-            format!("cell size {dx} x {dy} must be positive"),
-        ));
-    }
-    let (x_ll, x_centre) = match (get("xllcorner"), get("xllcenter")) {
-        (Some(x), _) => (x, false),
-        (None, Some(x)) => (x, true),
-        _ => {
-            return Err(DemError::format(
-                &name,
-                "missing georeferencing: the header has no `xllcorner` or `xllcenter`",
-            ))
-        }
-    };
-    let (y_ll, y_centre) = match (get("yllcorner"), get("yllcenter")) {
-        (Some(y), _) => (y, false),
-        (None, Some(y)) => (y, true),
-        _ => {
-            return Err(DemError::format(
-                &name,
-                "missing georeferencing: the header has no `yllcorner` or `yllcenter`",
-            ))
-        }
-    };
-    if !(x_ll.is_finite() && y_ll.is_finite()) {
-        return Err(DemError::format(
-            &name,
-            "the lower-left corner is not finite",
-        ));
-    }
-    let nodata = get("nodata_value");
-    // Centre of the top-left cell.
-    let x0 = if x_centre { x_ll } else { x_ll + 0.5 * dx };
-    let y_bottom_centre = if y_centre { y_ll } else { y_ll + 0.5 * dy };
-    let y0 = y_bottom_centre + (rows as f64 - 1.0) * dy;
-    let crs = prj_crs(path, &name)?;
-    if let Crs::Geographic { .. } = crs {
-        if !(y0.abs() <= 90.0 && y_bottom_centre.abs() <= 90.0) {
-            return Err(DemError::format(
-                &name,
-                format!(
-                    "geographic grid with latitudes {y_bottom_centre} to {y0} beyond +-90 degrees"
-                ),
+                name,
+                "the lower-left corner is not finite",
             ));
         }
+        // Centre of the top-left cell.
+        let x0 = if x_centre { x_ll } else { x_ll + 0.5 * dx };
+        let y_bottom_centre = if y_centre { y_ll } else { y_ll + 0.5 * dy };
+        let y0 = y_bottom_centre + (rows as f64 - 1.0) * dy;
+        let crs = match prj {
+            Some(p) => prj_crs(p, name)?,
+            None => Crs::UnknownMetres,
+        };
+        Ok(Grid {
+            cols,
+            rows,
+            georef: Georef {
+                x0,
+                y0,
+                dx,
+                dy: -dy,
+                crs,
+                geokeys: None,
+            },
+            nodata: get("nodata_value"),
+        })
     }
-    let (cols, rows) = (cols as usize, rows as usize);
+}
+
+/// The values, from `first` (the token after the header) on, into a
+/// builder of the grid's size: exactly cols x rows of them.
+fn read_values<R: BufRead>(
+    t: &mut Tokens<R>,
+    name: &str,
+    first: String,
+    grid: &Grid,
+) -> Result<DemBuilder, DemError> {
+    let (cols, rows) = (grid.cols, grid.rows);
     let mut b = DemBuilder::new(cols, rows, 1.0);
-    let mut tok = Some(first_value);
+    let mut tok = Some(first);
     for k in 0..cols * rows {
         let Some(s) = tok.take() else {
             return Err(DemError::format(
-                &name,
+                name,
                 format!("ends after {k} of {} values ({cols} x {rows})", cols * rows),
             ));
         };
         let v: f64 = s.parse().map_err(|_| {
             DemError::format(
-                &name,
+                name,
                 format!("line {}: value {s:?} is not a number", t.line),
             )
         })?;
         // The nodata value is a marker: equal as written, not nearly.
         #[allow(clippy::float_cmp)]
-        let is_nodata = nodata.is_some_and(|n| v == n) || !v.is_finite();
+        let is_nodata = grid.nodata.is_some_and(|n| v == n) || !v.is_finite();
         b.set(k % cols, k / cols, (!is_nodata).then_some(v));
         if k + 1 < cols * rows {
-            tok = t.next(&name)?;
+            tok = t.next(name)?;
         }
     }
-    if t.next(&name)?.is_some() {
+    if t.next(name)?.is_some() {
         return Err(DemError::format(
-            &name,
+            name,
             format!("has more values than {cols} x {rows}"),
         ));
     }
-    let georef = Georef {
-        x0,
-        y0,
-        dx,
-        dy: -dy,
-        crs,
-        geokeys: None,
-    };
-    b.finish(&name, georef, nodata)
+    Ok(b)
 }
 
-/// The CRS from the `.prj` beside the grid, if there is one.
-fn prj_crs(path: &Path, name: &str) -> Result<Crs, DemError> {
+/// The `.prj` beside the grid (its name and text), if there is one.
+fn read_prj(path: &Path, name: &str) -> Result<Option<(String, String)>, DemError> {
     let prj = path.with_extension("prj");
     let Ok(meta) = std::fs::metadata(&prj) else {
-        return Ok(Crs::UnknownMetres);
+        return Ok(None);
     };
     if !meta.is_file() || meta.len() > MAX_PRJ_BYTES {
         return Err(DemError::format(
@@ -205,7 +250,18 @@ fn prj_crs(path: &Path, name: &str) -> Result<Crs, DemError> {
         file: prj.display().to_string(),
         source,
     })?;
-    let upper = text.to_ascii_uppercase();
+    Ok(Some((prj.display().to_string(), text)))
+}
+
+/// The CRS of a `.prj`'s WKT.
+fn prj_crs(prj: Prj<'_>, name: &str) -> Result<Crs, DemError> {
+    if prj.wkt.len() as u64 > MAX_PRJ_BYTES {
+        return Err(DemError::format(
+            name,
+            format!("{} is larger than {MAX_PRJ_BYTES} bytes", prj.name),
+        ));
+    }
+    let upper = prj.wkt.to_ascii_uppercase();
     let epsg = last_epsg(&upper);
     if upper.contains("PROJCS") || upper.contains("PROJCRS") {
         let unit_m = if upper.contains("FOOT_US") || upper.contains("US SURVEY FOOT") {
@@ -223,7 +279,7 @@ fn prj_crs(path: &Path, name: &str) -> Result<Crs, DemError> {
             name,
             format!(
                 "{}: not a WKT coordinate system (no PROJCS or GEOGCS)",
-                prj.display()
+                prj.name
             ),
         ))
     }
@@ -236,10 +292,13 @@ fn last_epsg(wkt: &str) -> Option<u32> {
     rest[..rest.find('"')?].parse().ok()
 }
 
-/// Whitespace-separated tokens with the line number.
+/// Whitespace-separated tokens with the line number, the bytes read and
+/// where the last token started.
 struct Tokens<R> {
     r: R,
     line: usize,
+    pos: u64,
+    start: u64,
 }
 
 impl<R: BufRead> Tokens<R> {
@@ -272,10 +331,14 @@ impl<R: BufRead> Tokens<R> {
                             format!("line {}: a token longer than {MAX_TOKEN} bytes (not an ASCII grid?)", self.line),
                         ));
                     }
+                    if tok.is_empty() {
+                        self.start = self.pos + used as u64 - 1;
+                    }
                     tok.push(c);
                 }
             }
             self.r.consume(used);
+            self.pos += used as u64;
             if done {
                 break;
             }
@@ -331,8 +394,12 @@ mod tests {
         let d = tmp("bad");
         for (text, want) in [
             (
-                "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n4 5\n",
+                "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n10 20 30\n40 50\n",
                 "ends after 5",
+            ),
+            (
+                "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n4\n",
+                "need at least 62 bytes",
             ),
             (
                 "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n1 2 3\n4 5 x\n",
@@ -345,6 +412,14 @@ mod tests {
             (
                 "ncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize -1\n1 2 3\n4 5 6\n",
                 "positive",
+            ),
+            (
+                "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1e-300\n1 2\n3 4\n",
+                "cells of 1e-300 x 1e-300 m",
+            ),
+            (
+                "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1e6\n1 2\n3 4\n",
+                "cells of 1e6 x 1e6 m",
             ),
             (
                 "ncols 300000\nnrows 300000\nxllcorner 0\nyllcorner 0\ncellsize 1\n1\n",

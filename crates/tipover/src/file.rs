@@ -7,13 +7,21 @@
 //! field, the line where it is known and what is wrong. This module reads no
 //! file: it takes the text.
 
+mod dynamics;
+
+pub use dynamics::{parse_dynamics, DynamicsFile, DEFAULT_FRICTION, DEFAULT_FRICTION_EPS_M_S};
+
 use core::ops::Range;
 use std::string::{String, ToString};
 
 use serde::Deserialize;
 use toml::Spanned;
 
+use crate::checks::VehicleData;
 use crate::mechanics::{ContactSpec, TyreContact, Wheels};
+
+mod check_table;
+pub use check_table::parse_check_data;
 
 use crate::vehicle::{
     AddedMass, AddedMassError, ArticulatedSpec, AxleSpec, Body, CgSpec, ConventionalSpec,
@@ -41,6 +49,8 @@ pub struct VehicleFile {
     /// rolling, differential; defaults by kind) and the tyres' radial
     /// stiffness (rigid when the file gives none).
     pub contacts: ContactSpec,
+    /// The `[check]` table: what the test-station procedures need.
+    pub check: VehicleData,
 }
 
 /// A tank with its name from the file.
@@ -334,6 +344,7 @@ fn finish(
         added_masses: added,
         tanks: named_tanks,
         contacts,
+        check: parse_check_data(text)?,
     })
 }
 
@@ -587,6 +598,9 @@ impl AxleFile {
 struct ConventionalFile {
     #[allow(dead_code)]
     kind: String,
+    /// Read by `check_table`.
+    #[allow(dead_code)]
+    check: Option<toml::Table>,
     name: String,
     source: Option<String>,
     mass_kg: Num,
@@ -599,6 +613,9 @@ struct ConventionalFile {
     mass: Vec<MassFile>,
     #[serde(default)]
     tank: Vec<TankFile>,
+    /// Read by [`parse_dynamics`].
+    #[allow(dead_code)]
+    dynamics: Option<toml::Value>,
 }
 
 #[derive(Deserialize)]
@@ -694,6 +711,9 @@ impl HalfFile {
 struct ArticulatedFile {
     #[allow(dead_code)]
     kind: String,
+    /// Read by `check_table`.
+    #[allow(dead_code)]
+    check: Option<toml::Table>,
     name: String,
     source: Option<String>,
     max_articulation_deg: Num,
@@ -704,6 +724,9 @@ struct ArticulatedFile {
     mass: Vec<MassFile>,
     #[serde(default)]
     tank: Vec<TankFile>,
+    /// Read by [`parse_dynamics`].
+    #[allow(dead_code)]
+    dynamics: Option<toml::Value>,
 }
 
 impl ArticulatedFile {

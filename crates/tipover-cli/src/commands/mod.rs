@@ -1,6 +1,8 @@
 //! One module a subcommand.
 
+pub mod check;
 pub mod circle;
+pub mod dynamic;
 pub mod imu_sim;
 pub mod monitor;
 pub mod paper;

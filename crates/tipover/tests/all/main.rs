@@ -2,9 +2,11 @@
 
 mod batch;
 mod beyond;
+mod checks;
 mod closed_forms;
 mod common;
 mod core;
+mod dynamics;
 mod finite_results;
 mod input_limits;
 mod joint_statics;
