@@ -5,9 +5,7 @@
 use divan::black_box;
 use glam::{DVec2, DVec3};
 use tipover::ground::HeightField;
-use tipover::mechanics::equilibrium::State;
-use tipover::mechanics::modes::Modes;
-use tipover::mechanics::{ContactSpec, Model, Solver};
+use tipover::mechanics::{ContactSpec, Model, Modes, Solver, State};
 use tipover::scenarios::tilt::tilt;
 
 fn main() {
@@ -59,7 +57,7 @@ fn equilibrium_and_measures_on_a_height_field(bencher: divan::Bencher) {
         let mut s = base;
         s.config.position_m.x += dx;
         let eq = solver.solve(&mut s, black_box(g)).unwrap();
-        let mm = modes(&m, &eq, g);
+        let mm = Modes::new(&m, &eq, g).measures();
         black_box((eq.loads_n, mm.roll_margin_rad))
     });
 }

@@ -10,7 +10,7 @@ use divan::black_box;
 use tipover::mechanics::ContactSpec;
 use tipover_terrain::dem::{Crs, Dem, Georef};
 use tipover_terrain::placement::{place, Placement, TerrainVehicle};
-use tipover_terrain::riskmap::{evaluate_cell, RiskOptions};
+use tipover_terrain::riskmap::{evaluate_cell, RiskOptions, Warm};
 
 fn main() {
     divan::main();
@@ -68,7 +68,7 @@ fn cells() -> impl Iterator<Item = (usize, usize)> + Clone {
 /// the figure).
 fn check_stands(dem: &Dem, tv: &TerrainVehicle) {
     for (c, r) in cells() {
-        let got = evaluate_cell(dem, tv, c, r, &OPTIONS);
+        let got = evaluate_cell(dem, tv, c, r, &OPTIONS, &mut Warm::new(&OPTIONS));
         assert_eq!(
             got.status,
             tipover_terrain::riskmap::CellStatus::Stands,
@@ -150,7 +150,14 @@ fn cell_24_headings_rigid_on_a_plane(bencher: divan::Bencher) {
     let mut it = cells().cycle();
     bencher.bench_local(|| {
         let (c, r) = it.next().unwrap();
-        black_box(evaluate_cell(&dem, &tv, c, r, black_box(&OPTIONS)))
+        black_box(evaluate_cell(
+            &dem,
+            &tv,
+            c,
+            r,
+            black_box(&OPTIONS),
+            &mut Warm::new(&OPTIONS),
+        ))
     });
 }
 
@@ -177,7 +184,16 @@ fn riskmap_block_8x8_pivot_24_headings_all_cores(bencher: divan::Bencher) {
     let map = |block: &[(usize, usize)]| {
         block
             .par_iter()
-            .map(|&(c, r)| evaluate_cell(&dem, &tv, c, r, black_box(&OPTIONS)))
+            .map(|&(c, r)| {
+                evaluate_cell(
+                    &dem,
+                    &tv,
+                    c,
+                    r,
+                    black_box(&OPTIONS),
+                    &mut Warm::new(&OPTIONS),
+                )
+            })
             .collect::<Vec<_>>()
     };
     for (cell, got) in block.iter().zip(map(&block)) {

@@ -12,7 +12,7 @@ use rayon::prelude::*;
 use tipover_app::terrain::{self, RiskmapRequest, MAX_BLOCK_CELLS};
 use tipover_terrain::dem::DemBuilder;
 use tipover_terrain::placement::TerrainVehicle;
-use tipover_terrain::riskmap::evaluate_cell;
+use tipover_terrain::riskmap::{evaluate_cell, Warm};
 use tipover_terrain::{Crs, Georef};
 
 use crate::{real, real_array, refused, value_error, Real, Vehicle};
@@ -97,7 +97,7 @@ pub(crate) fn riskmap_block<'py>(
         (0..rows * cols)
             .into_par_iter()
             .map(|k| {
-                let c = evaluate_cell(&dem, &tv, k % cols, k / cols, &options);
+                let c = evaluate_cell(&dem, &tv, k % cols, k / cols, &options, &mut Warm::new(&options));
                 [
                     (c.margin_rad as f64).to_degrees(),
                     (c.yaw_rad as f64).to_degrees(),

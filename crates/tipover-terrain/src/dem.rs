@@ -638,14 +638,17 @@ mod tests {
     }
 
     #[test]
-    fn nodata_is_never_a_height_and_blocks_the_bilinear() {
+    fn nodata_is_never_a_height_and_blocks_the_surface() {
         let h = [1.0, 2.0, f64::NAN, 3.0, 4.0, 5.0];
         let d = Dem::from_heights("t", 3, 2, &h, georef(Crs::UnknownMetres)).unwrap();
         assert_eq!(d.height_m(2, 0), None);
         assert_eq!(d.height_m(1, 1), Some(4.0));
-        assert!(d.bilinear(1.5, 0.5).is_none());
-        let (z, dc, dr) = d.bilinear(0.5, 0.5).unwrap();
-        assert!((z - 2.5).abs() < 1e-12 && (dc - 1.0).abs() < 1e-12 && (dr - 2.0).abs() < 1e-12);
+        // A point whose 4 x 4 block of nodes holds the nodata cell has no
+        // surface; the stored heights relative to the base keep the others.
+        assert!(d.cubic_near(1, 0, 0.5, 0.5, 0.0).is_none());
+        assert_eq!(d.rel_height_m(2, 0), None);
+        let base = d.rel_height_m(0, 0).unwrap();
+        assert!((d.rel_height_m(1, 1).unwrap() - base - 3.0).abs() < 1e-6);
         assert_eq!(d.nodata_cells(), 1);
     }
 

@@ -4,7 +4,7 @@
 use tipover::measures::evaluator::Evaluator;
 use tipover::scenarios::tilt::tilted_gravity;
 use tipover_terrain::placement::TerrainVehicle;
-use tipover_terrain::riskmap::{evaluate_cell, run, CellRisk, CellStatus, RiskOptions};
+use tipover_terrain::riskmap::{evaluate_cell, run, CellRisk, CellStatus, RiskOptions, Warm};
 
 use crate::common::{dem_of, plane, tmp, vehicle};
 use crate::gdal::{have_gdal, run as gdal};
@@ -44,7 +44,7 @@ fn on_a_plane_dem_each_cell_is_the_minimum_of_the_tilted_plane_over_the_headings
         want.2 = want.2.min(st.si_min());
     }
     for (col, row) in [(10, 10), (8, 12), (12, 9)] {
-        let got = evaluate_cell(&dem, &tv, col, row, &STILL);
+        let got = evaluate_cell(&dem, &tv, col, row, &STILL, &mut Warm::new(&STILL));
         assert_eq!(got.status, CellStatus::Stands);
         assert!(
             (got.margin_rad as f64 - want.0).abs() < F32_HEIGHTS_TOL_RAD,
@@ -57,7 +57,7 @@ fn on_a_plane_dem_each_cell_is_the_minimum_of_the_tilted_plane_over_the_headings
     }
     // Near the edge the footprint leaves the raster at some heading.
     assert_eq!(
-        evaluate_cell(&dem, &tv, 0, 10, &STILL).status,
+        evaluate_cell(&dem, &tv, 0, 10, &STILL, &mut Warm::new(&STILL)).status,
         CellStatus::NoData
     );
 }
@@ -68,22 +68,17 @@ fn too_steep_cells_are_marked_as_cannot_stand() {
     let tv = TerrainVehicle::new(&v, &c).unwrap();
     // Steeper than the lateral minimum of the stability map (about 29 degrees).
     let dem = plane(35f64.to_radians(), 0.0);
-    let got = evaluate_cell(&dem, &tv, 10, 10, &STILL);
+    let got = evaluate_cell(&dem, &tv, 10, 10, &STILL, &mut Warm::new(&STILL));
     assert_eq!(got.status, CellStatus::CannotStand);
     assert!(got.margin_rad < 0.0);
     // The pivoting axle on the core: no equilibrium at some heading.
     let (v, c) = vehicle("examples/conventional-pivot.toml");
     let tv = TerrainVehicle::new(&v, &c).unwrap();
-    let got = evaluate_cell(
-        &dem,
-        &tv,
-        10,
-        10,
-        &RiskOptions {
-            headings: 8,
-            ..STILL
-        },
-    );
+    let eight = RiskOptions {
+        headings: 8,
+        ..STILL
+    };
+    let got = evaluate_cell(&dem, &tv, 10, 10, &eight, &mut Warm::new(&eight));
     assert_eq!(got.status, CellStatus::CannotStand);
 }
 
@@ -94,13 +89,13 @@ fn a_turn_at_speed_lowers_the_margin_by_the_angle_of_its_acceleration() {
     let (v, c) = vehicle("mazzetto2013-conventional.toml");
     let tv = TerrainVehicle::new(&v, &c).unwrap();
     let dem = plane(0.0, 0.0);
-    let still = evaluate_cell(&dem, &tv, 10, 10, &STILL);
+    let still = evaluate_cell(&dem, &tv, 10, 10, &STILL, &mut Warm::new(&STILL));
     let turning = RiskOptions {
         speed_m_s: 3.0,
         turn_radius_m: Some(5.0),
         ..STILL
     };
-    let got = evaluate_cell(&dem, &tv, 10, 10, &turning);
+    let got = evaluate_cell(&dem, &tv, 10, 10, &turning, &mut Warm::new(&turning));
     let lean = (9.0f64 / 5.0 / tipover::STANDARD_GRAVITY_M_S2).atan();
     // The weakest lateral edge of this trapezoid is not parallel to the
     // axis, so the loss is at most the lean; on level ground still it is

@@ -285,7 +285,11 @@ proptest! {
         // of the body that carries it (rear axle centre frame at pose ORIGIN).
         let body = body_of(&v);
         let at = CgSpec { forward_m: st.cg_m.x, left_m: st.cg_m.y, height_m: st.cg_m.z + above };
-        let heavier = v.with_added_masses(&[AddedMass { mass_kg: extra, body, at }]).unwrap();
+        // A mass high enough can put the centre of gravity outside the
+        // support at full articulation: no such vehicle.
+        let heavier = v.with_added_masses(&[AddedMass { mass_kg: extra, body, at }]);
+        prop_assume!(heavier.is_ok());
+        let heavier = heavier.unwrap();
         let a = static_overturn(&st, heading).unwrap().angle_rad;
         let b = static_overturn(&heavier.stance_straight(), heading).unwrap().angle_rad;
         prop_assert!(b <= a + TOL, "{b} > {a}");

@@ -15,12 +15,12 @@
 
 use core::f64::consts::{FRAC_1_SQRT_2, TAU};
 
-use glam::{DMat3, DVec2, DVec3};
+use glam::{DVec2, DVec3};
 use tipover::ground::HeightField;
 use tipover::measures::evaluator::Evaluator;
 use tipover::mechanics::modes::Modes;
 use tipover::mechanics::placement::settle;
-use tipover::mechanics::{ContactSpec, Equilibrium, Model, Solver};
+use tipover::mechanics::{ContactSpec, Equilibrium, Model};
 use tipover::scenarios::tilt::tilted_gravity;
 use tipover::STANDARD_GRAVITY_M_S2 as G;
 
