@@ -203,26 +203,27 @@ pub(crate) fn grips(
             continue;
         }
         let rot = f.rot[t.body];
-        // Across: the same at every point of the segment, taken at its
-        // centre.
-        let centre = f.point(t.body, t.centre_m());
+        // On the tread, where the tyre bears: at its centre of pressure
+        // along the segment (across the wheel every point of the segment
+        // moves alike; along it a braked tyre turns about where it bears).
+        let share = ev.tyres[i].law.centre_of_pressure();
+        let (a, b) = (ev.tyres[i].ends[0].p, ev.tyres[i].ends[1].p);
+        let at = (a + b) * 0.5 + (b - a) * share;
+        let pk = f.point_at(t.body, at);
         let lat = rot * t.lateral;
         out[i] = Some(Grip {
-            row: centre.along(lat),
+            row: pk.along(lat),
             k: k_of(i),
-            at: [(i, t.body, centre.p, lat); 2],
+            at: [(i, t.body, at, lat); 2],
             points: 1,
         });
-        // Along: where the tyre bears, at its centre of pressure.
         let fwd = rot * t.forward;
-        let cop = ev.tyres[i].centre_of_pressure_m();
-        let pk = f.point_at(t.body, cop);
-        along[i] = Some((pk.along(fwd), cop, fwd));
+        along[i] = Some((pk.along(fwd), at, fwd));
         if braked || t.wheels == Wheels::Braked {
             out[4 + i] = Some(Grip {
                 row: pk.along(fwd),
                 k: k_along(i),
-                at: [(i, t.body, cop, fwd); 2],
+                at: [(i, t.body, at, fwd); 2],
                 points: 1,
             });
         }

@@ -185,6 +185,9 @@ const MOTION_PER_STEP_RAD: f64 = 0.01;
 /// A step that turns a body by more than this has fallen (rad), or carried
 /// it this far (in its lengths): not a neighbouring equilibrium.
 const FALL: f64 = 0.05;
+/// A loss of equilibrium with the weakest margin below this is a tip at an
+/// edge, rad; with more left, a fold.
+const EDGE_MARGIN_RAD: f64 = 1e-3;
 /// The shortest step; a loss within it is the loss, rad.
 const MIN_STEP_RAD: f64 = 1e-4;
 /// Events are found to within this tilt, rad (1e-5 degree).
@@ -588,17 +591,21 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
                     let EquilibriumError::NoNeighbour { .. } = e else {
                         return Err(OverturnError::Equilibrium(e));
                     };
-                    // A tip: where the weakest margin, or the stiffness,
-                    // goes to zero from before the loss.
-                    let (mut best, mut why) = (a, TipCause::Fold);
-                    for w in [Watch::Margin, Watch::Stiffness] {
-                        let (at, _) = self.find(w, lo, prev, (a, None));
-                        if at < best {
-                            best = at;
-                            why = Self::cause(w);
-                        }
-                    }
-                    out.push(self.event(EventKind::Tip, best, &lo, Some(why)));
+                    // A tip, within the shortest step: at an edge where the
+                    // weakest margin is gone there, else a fold (the
+                    // stiffness gone first, the margin still open); where
+                    // the margin or the stiffness reaches zero.
+                    let why = if lo.tip_margin_rad < EDGE_MARGIN_RAD {
+                        TipCause::Edge
+                    } else {
+                        TipCause::Fold
+                    };
+                    let w = match why {
+                        TipCause::Edge => Watch::Margin,
+                        TipCause::Fold => Watch::Stiffness,
+                    };
+                    let (at, _) = self.find(w, lo, prev, (a, None));
+                    out.push(self.event(EventKind::Tip, at.min(a), &lo, Some(why)));
                     return Ok(out);
                 }
             }
@@ -694,7 +701,18 @@ pub fn overturn<G: Ground + ?Sized>(
     friction: Option<f64>,
     on_step: impl FnMut(f64, &Equilibrium),
 ) -> Result<Overturn, OverturnError> {
-    let solver = Solver::new(model, ground);
+    overturn_with(Solver::new(model, ground), path, friction, on_step)
+}
+
+/// [`overturn`] with the equilibria found by `solver` (for tests that
+/// its settings do not move the answers).
+pub fn overturn_with<G: Ground + ?Sized>(
+    solver: Solver<'_, G>,
+    path: &impl TiltPath,
+    friction: Option<f64>,
+    on_step: impl FnMut(f64, &Equilibrium),
+) -> Result<Overturn, OverturnError> {
+    let (model, ground) = (solver.model, solver.ground);
     let g0 = path.gravity_m_s2(0.0);
     let mut state = super::placement::set_down(model, ground);
     let level = solver

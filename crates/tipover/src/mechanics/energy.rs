@@ -58,6 +58,20 @@ pub(crate) struct EndEval {
     pub(crate) c: f64,
     /// Its gradient in the coordinates.
     pub(crate) grad: Vec7,
+    /// Where the line along the wheel's vertical axis through the end meets
+    /// the ground, world, m: where the spring's force acts (on a plane
+    /// exactly; on curved ground but for the couple of [`Self::couple`]).
+    pub(crate) ground: DVec3,
+    /// The ground's curvature times the penetration, kappa pen: the force
+    /// per unit of spring force is mu - kappa pen.
+    pub(crate) kappa_pen: DVec3,
+}
+
+impl EndEval {
+    /// The force on the body per newton of the end's spring force.
+    pub(crate) fn force_dir(&self) -> DVec3 {
+        self.mu - self.kappa_pen
+    }
 }
 
 /// One tyre's state.
@@ -71,13 +85,26 @@ impl TyreEval {
     /// The tyre's force on the body from the energy (along the ground's
     /// normals), world, N.
     pub(crate) fn normal_force_n(&self) -> DVec3 {
-        self.ends[0].mu * self.law.force_n[0] + self.ends[1].mu * self.law.force_n[1]
+        self.ends[0].force_dir() * self.law.force_n[0]
+            + self.ends[1].force_dir() * self.law.force_n[1]
     }
 
-    /// Where the tyre's load acts on its segment, world.
+    /// The moment of that force about the world's origin, N m: each end's
+    /// force at the end, and the couple of its penetration measured along
+    /// the turning wheel axis (pen z x f mu), which puts it at the ground.
+    pub(crate) fn normal_moment_nm(&self) -> DVec3 {
+        let mut m = DVec3::ZERO;
+        for (e, f) in self.ends.iter().zip(self.law.force_n) {
+            m += e.p.cross(e.force_dir() * f) + (e.ground - e.p).cross(e.mu * f);
+        }
+        m
+    }
+
+    /// Where the tyre's load acts, world: on the ground, along the segment
+    /// the ends' lines to the ground span.
     pub(crate) fn centre_of_pressure_m(&self) -> DVec3 {
         let f = self.law.centre_of_pressure();
-        let (a, b) = (self.ends[0].p, self.ends[1].p);
+        let (a, b) = (self.ends[0].ground, self.ends[1].ground);
         (a + b) * 0.5 + (b - a) * f
     }
 }
@@ -213,6 +240,8 @@ fn end_eval<G: Ground + ?Sized>(
             mu,
             c: pen + preload_m,
             grad,
+            ground: pk.p + z.v * pen,
+            kappa_pen: kappa * pen,
         },
         EndJets {
             pk,

@@ -37,7 +37,9 @@ pub mod tyre_law;
 
 pub use config::Config;
 pub use constraints::{ALONG_GIVE, LATERAL_GIVE};
-pub use continuation::{overturn, Event, EventKind, Overturn, OverturnError, TiltPath, TipCause};
+pub use continuation::{
+    overturn, overturn_with, Event, EventKind, Overturn, OverturnError, TiltPath, TipCause,
+};
 pub use model::{ContactSpec, Model, ModelError, Rigidity, Wheels};
 pub use modes::{Mode, ModeMeasures, Modes};
 pub use solver::{Equilibrium, EquilibriumError, Placement, Solver, State};

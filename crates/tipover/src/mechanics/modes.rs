@@ -140,8 +140,14 @@ pub struct Modes<'a> {
     /// normals under the loaded ends.
     normal: DVec3,
     g: DVec3,
+    /// Positions are taken from the system's centre of gravity (`origin`,
+    /// world), so that the same support at any altitude gives the same
+    /// numbers: `cg` is zero, the ends', the bodies' and the joint's are
+    /// from it.
+    origin: DVec3,
     cg: DVec3,
     body_cg: [DVec3; 2],
+    joint: DVec3,
     masses: [f64; 2],
     joint_free: bool,
     /// Unit longitudinal axis and left, in the support's plane.
@@ -169,7 +175,7 @@ impl<'a> Modes<'a> {
                     let rot = frames.rot[body];
                     ends[count] = End {
                         body,
-                        p: frames.world(t.body, t.ends_m[e]),
+                        p: frames.world(t.body, t.ends_m[e]) - eq.cg_m,
                         n: eq.end_normals[i][e],
                         across: rot * t.lateral,
                         along: (t.wheels == super::model::Wheels::Braked).then(|| rot * t.forward),
@@ -197,8 +203,10 @@ impl<'a> Modes<'a> {
             count,
             normal,
             g,
-            cg: eq.cg_m,
-            body_cg: eq.body_cg_m,
+            origin: eq.cg_m,
+            cg: DVec3::ZERO,
+            body_cg: eq.body_cg_m.map(|c| c - eq.cg_m),
+            joint: frames.joint - eq.cg_m,
             masses,
             joint_free: model.joint.is_some() && eq.at_stop == 0,
             long,
@@ -248,16 +256,21 @@ impl<'a> Modes<'a> {
             *x = k;
         }
         let n = self.count;
-        let key = |k: usize| {
-            let p = pt(k);
-            (p.x, p.y)
+        // Insertion sort by (x, y), x equal within rounding of the support's
+        // size (the ends of an axle are on one line across: rounding must
+        // not order them by x): at most eight.
+        let tol = 1e-9 * self.model.length_m;
+        let before = |a: usize, b: usize| {
+            let (p, q) = (pt(a), pt(b));
+            if (p.x - q.x).abs() > tol {
+                p.x < q.x
+            } else {
+                p.y < q.y
+            }
         };
-        // Insertion sort by (x, y): at most eight.
         for i in 1..n {
             let mut j = i;
-            while j > 0
-                && key(idx[j]).partial_cmp(&key(idx[j - 1])) == Some(core::cmp::Ordering::Less)
-            {
+            while j > 0 && before(idx[j], idx[j - 1]) {
                 idx.swap(j, j - 1);
                 j -= 1;
             }
@@ -310,7 +323,7 @@ impl<'a> Modes<'a> {
     fn velocity(&self, body: usize, p: DVec3, w0: DVec3, o: DVec3, qdot: f64) -> DVec3 {
         let mut v = w0.cross(p - o);
         if body == 1 && self.frames.n == 7 {
-            v += (self.frames.axis * qdot).cross(p - self.frames.joint);
+            v += (self.frames.axis * qdot).cross(p - self.joint);
         }
         v
     }
@@ -335,7 +348,7 @@ impl<'a> Modes<'a> {
     /// joint's point, the other body swinging on the joint to keep its
     /// ends down as nearly as it can.
     fn mechanism(&self, body: usize, k: usize) -> Option<Mode> {
-        let j = self.frames.joint;
+        let j = self.joint;
         let pk = self.ends[k].p;
         let e = (j - pk).try_normalize()?;
         let axis = self.frames.axis;
@@ -523,7 +536,7 @@ impl<'a> Modes<'a> {
             margin_rad: margin,
             side,
             part,
-            axis: (a, e),
+            axis: (a + self.origin, e),
             energy_m: energy,
             caught: false,
         })

@@ -25,18 +25,33 @@ pub fn set_down_heading<G: Ground + ?Sized>(model: &Model, ground: &G, heading: 
             return State::REFERENCE;
         }
     }
+    State::REFERENCE
+        .at(set_down_at(model, ground, DVec2::ZERO, heading).unwrap_or(Config::REFERENCE))
+}
+
+/// The configuration set down with the rear axle centre over `site`
+/// (seen from above) and the nose along `heading`: its rim plane on the
+/// plane fitted under its contact ends there. `None` where the ground has
+/// no height under an end.
+pub fn set_down_at<G: Ground + ?Sized>(
+    model: &Model,
+    ground: &G,
+    site: DVec2,
+    heading: DVec2,
+) -> Option<Config> {
     let (s, c) = (heading.y, heading.x);
     let mut pts = [DVec2::ZERO; 8];
     for (i, t) in model.tyres.iter().enumerate() {
         for e in 0..2 {
             let q = t.ends_m[e].truncate();
-            pts[2 * i + e] = DVec2::new(c * q.x - s * q.y, s * q.x + c * q.y);
+            pts[2 * i + e] = site + DVec2::new(c * q.x - s * q.y, s * q.x + c * q.y);
         }
     }
-    let Some((c, grad)) = fit_plane(ground, &pts) else {
-        return State::REFERENCE;
-    };
-    State::REFERENCE.at(plane_config(c, grad, heading))
+    let (c, grad) = fit_plane(ground, &pts)?;
+    let mut config = plane_config(c + grad.dot(site), grad, heading);
+    config.position_m.x = site.x;
+    config.position_m.y = site.y;
+    Some(config)
 }
 
 /// The vehicle set down on `ground` with its rear axle centre over the

@@ -81,7 +81,12 @@ pub struct Equilibrium {
     pub end_loads_n: [[f64; 2]; 4],
     /// The whole force of the ground on each tyre, world, N.
     pub ground_force_n: [DVec3; 4],
-    /// Where each tyre's load acts (its centre of pressure), world, m.
+    /// Its moment about the world's origin, N m: the spring's force at the
+    /// centre of pressure (on curved ground with a couple of the
+    /// penetration squared times the curvature), the grips' on the tread.
+    pub ground_moment_nm: [DVec3; 4],
+    /// Where each tyre's load acts (its centre of pressure), on the ground,
+    /// world, m.
     pub centre_of_pressure_m: [DVec3; 4],
     /// Tangential part of each ground force, N (world).
     pub tangential_n: [DVec3; 4],
@@ -382,6 +387,8 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         g: DVec3,
     ) -> Result<Equilibrium, EquilibriumError> {
         self.check_gravity(g)?;
+        self.seat(state, placement, g)?;
+        self.take_hold_at_reference(state, placement, g)?;
         let start = state.config;
         self.search(state, g, Hold::Placed(placement), &start)?;
         // The tyres take hold where the placement left them: their grips
@@ -389,6 +396,70 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         // placement shared the load with them.
         state.slip_m = [0.0; GRIPS];
         self.search(state, g, Hold::Tyres, &start)
+    }
+
+    /// The grips of a placement take hold where the vehicle set down at it
+    /// would touch (the plane fitted under its contacts there), whatever the
+    /// start (a neighbour's pose, warm): each grip starts stretched by its
+    /// points' displacement from there, so that the placement's answer
+    /// does not depend on where the search began.
+    fn take_hold_at_reference(
+        &self,
+        state: &mut State,
+        placement: &Placement,
+        g: DVec3,
+    ) -> Result<(), EquilibriumError> {
+        let h = placement
+            .heading
+            .truncate()
+            .try_normalize()
+            .unwrap_or(glam::DVec2::X);
+        let Some(reference) =
+            super::placement::set_down_at(self.model, self.ground, placement.site_m.truncate(), h)
+        else {
+            state.slip_m = [0.0; GRIPS];
+            return Ok(());
+        };
+        let ev = self.eval(&state.config, g)?;
+        let now = super::config::Frames::new(self.model, &state.config);
+        let then = super::config::Frames::new(self.model, &reference);
+        let grips = self.grips_at(&ev, state);
+        for (slot, gr) in grips.iter().enumerate() {
+            state.slip_m[slot] = gr.as_ref().map_or(0.0, |gr| {
+                gr.points()
+                    .iter()
+                    .map(|&(tyre, body, _, dir)| {
+                        let c = self.model.tyres[tyre].centre_m();
+                        dir.dot(now.world(body, c) - then.world(body, c))
+                    })
+                    .sum()
+            });
+        }
+        Ok(())
+    }
+
+    /// Raise a start whose tyres press into the ground by more than twice
+    /// their static compression (a neighbour's pose on steeper or rougher
+    /// ground) along the placement's line until none does, so that Newton's
+    /// method starts from forces of the weight's order.
+    fn seat(
+        &self,
+        state: &mut State,
+        placement: &Placement,
+        g: DVec3,
+    ) -> Result<(), EquilibriumError> {
+        let ev = self.eval(&state.config, g)?;
+        let mut over = 0.0f64;
+        for (t, te) in self.model.tyres.iter().zip(&ev.tyres) {
+            let c0 = t.static_load_n(self.rigidity) / t.stiffness_n_m(self.rigidity);
+            for e in &te.ends {
+                over = over.max(e.c - 2.0 * c0);
+            }
+        }
+        if over > 0.0 {
+            state.config.position_m += placement.up * over;
+        }
+        Ok(())
     }
 
     fn check_gravity(&self, g: DVec3) -> Result<(), EquilibriumError> {
@@ -858,6 +929,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         // Each tyre's ground force: its spring's (along the ground's
         // normals) and its grips'.
         let mut force: [DVec3; 4] = core::array::from_fn(|i| ev.tyres[i].normal_force_n());
+        let mut moment: [DVec3; 4] = core::array::from_fn(|i| ev.tyres[i].normal_moment_nm());
         let mut joint_torque_nm = 0.0;
         for (k, src) in done.conds.source[..done.conds.rows.len()]
             .iter()
@@ -869,8 +941,10 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         }
         for (slot, gr) in done.grips.iter().enumerate() {
             if let Some(gr) = gr {
-                for &(tyre, _, _, dir) in gr.points() {
-                    force[tyre] += dir * (-gr.k * state.slip_m[slot]);
+                for &(tyre, _, at, dir) in gr.points() {
+                    let f = dir * (-gr.k * state.slip_m[slot]);
+                    force[tyre] += f;
+                    moment[tyre] += at.cross(f);
                 }
             }
         }
@@ -907,17 +981,18 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             cop[i] = t.centre_of_pressure_m();
         }
         let mut mass = 0.0;
-        let mut moment = DVec3::ZERO;
+        let mut first = DVec3::ZERO;
         for (b, body) in model.bodies().iter().enumerate() {
             let m = body.total_mass_kg();
             mass += m;
-            moment += ev.body_cg_m[b] * m;
+            first += ev.body_cg_m[b] * m;
         }
         Equilibrium {
             state: *state,
             loads_n,
             end_loads_n,
             ground_force_n: force,
+            ground_moment_nm: moment,
             centre_of_pressure_m: cop,
             tangential_n,
             compression_m,
@@ -931,7 +1006,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             },
             at_stop: state.stop,
             joint_torque_nm,
-            cg_m: moment / mass,
+            cg_m: first / mass,
             body_cg_m: ev.body_cg_m,
             body_rotation: ev.frames.rot,
             stability: done.stability,

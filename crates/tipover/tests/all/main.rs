@@ -9,6 +9,7 @@ mod core;
 mod dynamics;
 mod finite_results;
 mod input_limits;
+mod invariants;
 mod joint_statics;
 mod layers;
 mod modes;
