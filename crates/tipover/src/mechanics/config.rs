@@ -65,6 +65,27 @@ impl Config {
 
 /// `m` made orthonormal (Gram-Schmidt on its columns), so that rounding
 /// does not accumulate over many steps.
+impl Config {
+    /// The configuration `ratio` of the way on from `self` past `before`:
+    /// its motion from `before` to `self`, extrapolated (the translation
+    /// and the joint linearly, the turn about its axis by the same share).
+    pub(crate) fn extrapolated(&self, before: &Config, ratio: f64) -> Config {
+        let turn = self.rotation * before.rotation.transpose();
+        let q = glam::DQuat::from_mat3(&turn);
+        let (axis, angle) = q.to_axis_angle();
+        let rotation = if angle.is_finite() && angle.abs() > 0.0 {
+            orthonormal(DMat3::from_axis_angle(axis, angle * ratio) * self.rotation)
+        } else {
+            self.rotation
+        };
+        Config {
+            position_m: self.position_m + (self.position_m - before.position_m) * ratio,
+            rotation,
+            joint_rad: self.joint_rad + (self.joint_rad - before.joint_rad) * ratio,
+        }
+    }
+}
+
 fn orthonormal(m: DMat3) -> DMat3 {
     let x = m.x_axis.normalize();
     let y = (m.y_axis - x * x.dot(m.y_axis)).normalize();

@@ -185,6 +185,9 @@ const MOTION_PER_STEP_RAD: f64 = 0.01;
 /// A step that turns a body by more than this has fallen (rad), or carried
 /// it this far (in its lengths): not a neighbouring equilibrium.
 const FALL: f64 = 0.05;
+/// Newton iterations a step of the continuation may take (all its passes):
+/// a step from a near equilibrium, predicted, takes a few.
+const STEP_ITERATIONS: usize = 30;
 /// A loss of equilibrium with the weakest margin below this is a tip at an
 /// edge, rad; with more left, a fold.
 const EDGE_MARGIN_RAD: f64 = 1e-3;
@@ -303,7 +306,34 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
 
     /// The equilibrium at `a` from `from`, if it is a neighbouring one.
     fn step(&self, from: &Point, a: f64) -> Result<Point, EquilibriumError> {
+        self.step_on(from, None, a)
+    }
+
+    /// [`Self::step`] from `from` predicted along the path from `before`
+    /// (the pose and the grips' stretch extrapolated, where the holding
+    /// set is the same): Newton then starts within the step's square.
+    fn step_on(
+        &self,
+        from: &Point,
+        before: Option<&Point>,
+        a: f64,
+    ) -> Result<Point, EquilibriumError> {
         let mut s = from.state;
+        if let Some(b) = before.filter(|b| {
+            b.a < from.a && b.state.active == from.state.active && b.state.stop == from.state.stop
+        }) {
+            let ratio = (a - from.a) / (from.a - b.a);
+            if ratio <= 2.0 {
+                s.config = from.state.config.extrapolated(&b.state.config, ratio);
+                for (x, (now, was)) in s
+                    .slip_m
+                    .iter_mut()
+                    .zip(from.state.slip_m.iter().zip(&b.state.slip_m))
+                {
+                    *x = now + (now - was) * ratio;
+                }
+            }
+        }
         let eq = self.solver.solve(&mut s, self.path.gravity_m_s2(a))?;
         if moved(self.model, &from.eq, &eq) > FALL {
             let t = angle_between(from.eq.body_rotation[0], eq.body_rotation[0]);
@@ -477,7 +507,7 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
                 return Ok(out);
             }
             let a = (lo.a + step).min(MAX_TILT_RAD);
-            match self.step(&lo, a) {
+            match self.step_on(&lo, prev.as_ref(), a) {
                 Ok(p)
                     if step > MIN_STEP_RAD
                         && (moved(self.model, &lo.eq, &p.eq) > MOTION_PER_STEP_RAD
@@ -604,8 +634,24 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
                         TipCause::Edge => Watch::Margin,
                         TipCause::Fold => Watch::Stiffness,
                     };
-                    let (at, _) = self.find(w, lo, prev, (a, None));
-                    out.push(self.event(EventKind::Tip, at.min(a), &lo, Some(why)));
+                    // At an edge the equilibria hold up to the margin's
+                    // zero, which the search may not reach (the stiffness
+                    // falls with the margin): the zero of its line from the
+                    // two last points.
+                    let edge_zero = match (&prev, why) {
+                        (Some(q), TipCause::Edge)
+                            if q.a < lo.a && q.tip_margin_rad > lo.tip_margin_rad =>
+                        {
+                            let slope = (lo.tip_margin_rad - q.tip_margin_rad) / (lo.a - q.a);
+                            Some(lo.a - lo.tip_margin_rad / slope)
+                        }
+                        _ => None,
+                    };
+                    let at = match edge_zero {
+                        Some(z) if z >= lo.a && z <= lo.a + 2.0 * EDGE_MARGIN_RAD => z,
+                        _ => self.find(w, lo, prev, (a, None)).0.min(a),
+                    };
+                    out.push(self.event(EventKind::Tip, at, &lo, Some(why)));
                     return Ok(out);
                 }
             }
@@ -725,7 +771,9 @@ pub fn overturn_with<G: Ground + ?Sized>(
     let follow = Follow {
         model,
         ground,
-        solver: solver.with_limits(MAX_STEP_RAD * 4.0 + 0.2, 0.2),
+        solver: solver
+            .with_limits(3.0 * FALL, 0.2)
+            .with_max_iterations(STEP_ITERATIONS),
         path,
         friction,
         held: joint_held_by_friction(model),

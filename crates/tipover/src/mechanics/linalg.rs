@@ -166,6 +166,39 @@ pub(crate) fn shifted_cholesky_solve(a: &Mat7, b: &Vec7, n: usize) -> (Vec7, f64
 /// Eigenvalues of the symmetric `a` over the first `n` coordinates by
 /// cyclic Jacobi rotations, smallest first. Used for the stability of an
 /// equilibrium, not for its steps.
+/// The smallest eigenvalue of the symmetric `a` over the first `n`
+/// coordinates: where `a` is positive definite, by inverse iteration on
+/// its Cholesky factor (a few solves of O(n^2); fast where it matters, near
+/// a fold, where the smallest is far below the next; elsewhere a Rayleigh
+/// quotient above it by little, on the scale of the others); otherwise by
+/// the Jacobi rotations.
+pub(crate) fn lowest_eigenvalue(a: &Mat7, n: usize) -> f64 {
+    let Some(l) = cholesky(a, n) else {
+        return eigen_sym(a, n).0[0];
+    };
+    let mut x = ZERO7;
+    for (i, v) in x.iter_mut().enumerate().take(n) {
+        // Not along a coordinate: a start with a part in every direction.
+        *v = 1.0 + 0.1 * i as f64;
+    }
+    let mut lambda = f64::INFINITY;
+    for _ in 0..8 {
+        let y = cholesky_back(&l, &x, n);
+        let norm = libm::sqrt(dot(&y, &y));
+        if !(norm > 0.0) {
+            break;
+        }
+        x = y.map(|v| v / norm);
+        let next = dot(&x, &mul(a, &x, n));
+        let done = (next - lambda).abs() <= 1e-10 * next.abs();
+        lambda = next;
+        if done {
+            break;
+        }
+    }
+    lambda
+}
+
 pub(crate) fn eigenvalues_sym(a: &Mat7, n: usize) -> Vec7 {
     eigen_sym(a, n).0
 }
@@ -319,6 +352,19 @@ fn take_off(v: &mut Vec7, basis: &[Vec7]) {
 /// by Gram-Schmidt on the rows, then on the unit vectors (each time the
 /// one with most left).
 pub(crate) fn split(rows: &[Vec7], n: usize) -> Split {
+    if rows.is_empty() {
+        // No conditions: every motion is allowed, the unit vectors.
+        let mut null = [ZERO7; N];
+        for (i, v) in null.iter_mut().enumerate().take(n) {
+            v[i] = 1.0;
+        }
+        return Split {
+            range: [ZERO7; N],
+            rank: 0,
+            null,
+            nullity: n,
+        };
+    }
     let mut range = [ZERO7; N];
     let mut rank = 0;
     for r in rows {
@@ -337,22 +383,31 @@ pub(crate) fn split(rows: &[Vec7], n: usize) -> Split {
             rank += 1;
         }
     }
+    // The null space: the unit vectors, those least in the row space
+    // first, each less its parts in the row space and in the null vectors
+    // before it.
     let mut null = [ZERO7; N];
     let nullity = n - rank;
-    for k in 0..nullity {
-        let mut best = (ZERO7, 0.0);
-        for i in 0..n {
-            let mut v = ZERO7;
-            v[i] = 1.0;
-            take_off(&mut v, &range[..rank]);
-            take_off(&mut v, &null[..k]);
-            let len = dot(&v, &v);
-            if len > best.1 {
-                best = (v, len);
-            }
+    let mut order = [(0usize, 0.0f64); N];
+    for (i, o) in order.iter_mut().enumerate().take(n) {
+        let in_range: f64 = range[..rank].iter().map(|q| q[i] * q[i]).sum();
+        *o = (i, 1.0 - in_range);
+    }
+    order[..n].sort_unstable_by(|a, b| b.1.total_cmp(&a.1));
+    let mut k = 0;
+    for &(i, _) in &order[..n] {
+        if k == nullity {
+            break;
         }
-        let len = libm::sqrt(best.1);
-        null[k] = best.0.map(|x| x / len);
+        let mut v = ZERO7;
+        v[i] = 1.0;
+        take_off(&mut v, &range[..rank]);
+        take_off(&mut v, &null[..k]);
+        let len = libm::sqrt(dot(&v, &v));
+        if len > 1e-6 {
+            null[k] = v.map(|x| x / len);
+            k += 1;
+        }
     }
     Split {
         range,

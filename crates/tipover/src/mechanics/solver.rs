@@ -32,11 +32,22 @@ use super::constraints::{
 };
 use super::energy::{evaluate, EnergyError, Eval};
 use super::linalg::{
-    dot, eigen_sym, eigenvalues_sym, is_positive_definite, lu_solve, mul, shifted_cholesky_solve,
-    smallest_eigen, split, weighted_multipliers, Mat7, Vec7, MAX_ROWS, ZERO7, ZERO77,
+    dot, eigen_sym, eigenvalues_sym, is_positive_definite, lowest_eigenvalue, lu_solve, mul,
+    shifted_cholesky_solve, smallest_eigen, split, weighted_multipliers, Mat7, Vec7, MAX_ROWS,
+    ZERO7, ZERO77,
 };
 use super::model::{Model, Rigidity, Wheels};
 use crate::ground::Ground;
+
+#[doc(hidden)]
+pub static COUNT_SOLVES: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
+#[doc(hidden)]
+pub static COUNT_ITERS: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
+#[doc(hidden)]
+pub static COUNT_FAILED: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
+#[doc(hidden)]
+pub static COUNT_FAILED_ITERS: core::sync::atomic::AtomicUsize =
+    core::sync::atomic::AtomicUsize::new(0);
 
 /// Where the vehicle is and what holds it: what carries from one solve to
 /// the next.
@@ -211,8 +222,15 @@ fn drop_neutral(sym: &mut Mat7, kr: &mut Mat7, r: &mut Vec7, k: usize, w: f64, l
 }
 
 /// The smallest non-neutral eigenvalue of the reduced stiffness `sym` (the
-/// first `k` rows) over the weight `w`, 1/m; infinite when none is.
-fn stability_of(sym: &Mat7, k: usize, w: f64, l: f64) -> f64 {
+/// first `k` rows) over the weight `w`, 1/m; infinite when none is. Only a
+/// vehicle on free-rolling wheels has neutral motions (`neutral`).
+fn stability_of(sym: &Mat7, k: usize, w: f64, l: f64, neutral: bool) -> f64 {
+    if k == 0 {
+        return f64::INFINITY;
+    }
+    if !neutral {
+        return lowest_eigenvalue(sym, k) / w;
+    }
     eigenvalues_sym(sym, k)[..k]
         .iter()
         .copied()
@@ -248,6 +266,7 @@ pub struct Solver<'a, G: ?Sized> {
     excursion_rad: f64,
     travel: f64,
     tol: f64,
+    max_iterations: usize,
 }
 
 // By hand: a derive would ask the ground to be `Clone`.
@@ -296,6 +315,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             excursion_rad: MAX_EXCURSION_RAD,
             travel: MAX_TRAVEL,
             tol: FORCE_TOL,
+            max_iterations: MAX_ITERATIONS,
         }
     }
 
@@ -305,6 +325,14 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
     pub fn with_limits(mut self, excursion_rad: f64, travel: f64) -> Self {
         self.excursion_rad = excursion_rad.min(MAX_EXCURSION_RAD);
         self.travel = travel.min(MAX_TRAVEL);
+        self
+    }
+
+    /// The same solver giving up after `n` Newton iterations: a step of a
+    /// continuation from a near equilibrium, predicted, needs a few; one
+    /// that needs many has no neighbour to find.
+    pub(crate) fn with_max_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = n.min(MAX_ITERATIONS);
         self
     }
 
@@ -519,8 +547,26 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         start: &Config,
     ) -> Result<Equilibrium, EquilibriumError> {
         let mut iterations = 0;
+        let r = self.search_inner(state, g, hold, start, &mut iterations);
+        COUNT_SOLVES.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
+        COUNT_ITERS.fetch_add(iterations, core::sync::atomic::Ordering::Relaxed);
+        if r.is_err() {
+            COUNT_FAILED.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
+            COUNT_FAILED_ITERS.fetch_add(iterations, core::sync::atomic::Ordering::Relaxed);
+        }
+        r
+    }
+
+    fn search_inner(
+        &self,
+        state: &mut State,
+        g: DVec3,
+        hold: Hold<'_>,
+        start: &Config,
+        iterations: &mut usize,
+    ) -> Result<Equilibrium, EquilibriumError> {
         for _ in 0..MAX_PASSES {
-            let done = self.newton(state, g, hold, start, &mut iterations)?;
+            let done = self.newton(state, g, hold, start, iterations)?;
             if !self.update_holding(state, &done) {
                 return Ok(self.finish(state, &done));
             }
@@ -622,29 +668,45 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             let lat = self.grips_at(&ev, state);
             let mut grad_t = ev.grad;
             let mut kt = ev.stiffness;
+            let mut geo = ZERO77;
             for (slot, gr) in lat.iter().enumerate() {
                 let Some(gr) = gr else { continue };
                 let d = state.slip_m[slot];
-                let mut geo = ZERO77;
                 for &(_, body, at, dir) in gr.points() {
                     let pk = ev.frames.point_at(body, at);
                     add_force_jacobian(&mut geo, &ev.frames, &pk, dir * (-gr.k * d), true);
                 }
                 for a in 0..n {
-                    grad_t[a] += gr.k * d * gr.row[a];
+                    let ka = gr.k * gr.row[a];
+                    grad_t[a] += ka * d;
                     for b in 0..n {
-                        kt[a][b] += gr.k * gr.row[a] * gr.row[b] - geo[a][b];
+                        kt[a][b] += ka * gr.row[b];
                     }
                 }
             }
+            for a in 0..n {
+                for b in 0..n {
+                    kt[a][b] -= geo[a][b];
+                }
+            }
             let grad_s: Vec7 = core::array::from_fn(|i| grad_t[i] / sc[i]);
-            let lambda = weighted_multipliers(&rows[..nr], &conds.weight[..nr], &grad_s, n);
+            let lambda = if nr == 0 {
+                [0.0; MAX_ROWS]
+            } else {
+                weighted_multipliers(&rows[..nr], &conds.weight[..nr], &grad_s, n)
+            };
             // The unbalanced force in the allowed motions, and for a
             // placement the conditions' values to drive to zero.
             let k = sp.nullity;
             let mut r = ZERO7;
-            for a in 0..k {
-                r[a] = -dot(&sp.null[a], &grad_s);
+            if nr == 0 {
+                for a in 0..k {
+                    r[a] = -grad_s[a];
+                }
+            } else {
+                for a in 0..k {
+                    r[a] = -dot(&sp.null[a], &grad_s);
+                }
             }
             let drift = place_drift(&conds);
             // The tangent stiffness: the energy's and the grips' (the
@@ -654,12 +716,14 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     kt[i][j] /= sc[i] * sc[j];
                 }
             }
-            // In the allowed motions.
-            let mut kr: Mat7 = ZERO77;
-            for a in 0..k {
-                let kn = mul(&kt, &sp.null[a], n);
-                for b in 0..k {
-                    kr[b][a] = dot(&sp.null[b], &kn);
+            // In the allowed motions (all of them without conditions).
+            let mut kr: Mat7 = if nr == 0 { kt } else { ZERO77 };
+            if nr > 0 {
+                for a in 0..k {
+                    let kn = mul(&kt, &sp.null[a], n);
+                    for b in 0..k {
+                        kr[b][a] = dot(&sp.null[b], &kn);
+                    }
                 }
             }
             let mut sym = kr;
@@ -680,7 +744,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             }
             let rmax = r[..k].iter().fold(0.0f64, |m, x| m.max(x.abs()));
             if rmax < self.tol * w && drift < 1e-12 * l {
-                let stability = stability_of(&unshifted, k, w, l);
+                let stability = stability_of(&unshifted, k, w, l, self.free_rolling);
                 return Ok(Converged {
                     ev,
                     conds,
@@ -690,19 +754,15 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                     iterations: *iterations,
                 });
             }
-            #[cfg(feature = "std")]
-            if std::env::var_os("TIPOVER_DEBUG").is_some() {
-                std::eprintln!("  it {} k {} nr {} rmax/w {:.3e} drift {:.2e} pd {} q {:.5} E {:.9e} loads {:?} c {:?}", *iterations, k, nr, rmax / w, drift, is_positive_definite(&sym, k), state.config.joint_rad, ev.energy_j, ev.tyres.map(|t| t.law.load_n().round()), ev.tyres.map(|t| [t.ends[0].c, t.ends[1].c].map(|x| (x*1e9).round())));
-            }
             *iterations += 1;
-            if *iterations > MAX_ITERATIONS {
+            if *iterations > self.max_iterations {
                 return Err(self.ran_off(state, start));
             }
             if rmax < 0.5 * best.0 {
                 best = (rmax, *iterations);
             } else if *iterations - best.1 > 20 {
                 if rmax < ROUNDING_TOL * w {
-                    let stability = stability_of(&unshifted, k, w, l);
+                    let stability = stability_of(&unshifted, k, w, l, self.free_rolling);
                     return Ok(Converged {
                         ev,
                         conds,
@@ -792,10 +852,6 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             let slope = dot(&grad_t, &raw);
             let curvature = dot(&step, &mul(&kt, &step, n));
             let t = kink_fraction(model, self.rigidity, &ev, &raw, slope, curvature);
-            #[cfg(feature = "std")]
-            if std::env::var_os("TIPOVER_DEBUG").is_some() {
-                std::eprintln!("    t {t} norm {norm} slope {slope} curv {curvature} raw {raw:?}");
-            }
             if t < 1.0 {
                 for x in raw.iter_mut() {
                     *x *= t;

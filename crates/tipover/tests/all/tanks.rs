@@ -314,6 +314,7 @@ fn a_full_tank_on_the_front_half_is_a_mass_on_the_front_half() {
         let h = heading_deg.to_radians();
         let a = core_tip_rad(&wet, &contacts, h);
         let b = core_tip_rad(&fixed, &contacts, h);
+
         assert!(
             (a - b).abs() < ANGLE_TOL,
             "heading {heading_deg}: tank {} vs mass {}",
