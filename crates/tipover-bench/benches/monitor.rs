@@ -46,11 +46,13 @@ fn config() -> MonitorConfig {
 
 /// One `Monitor::update` on a trace of driving the circle at 3 m/s (the
 /// articulated tractor's samples carry the articulation angle, constant here,
-/// so the support is not rebuilt).
-#[divan::bench(args = ["articulated", "conventional"])]
+/// so the support is not rebuilt). The pivoting-axle tractor goes through
+/// the statics core at every sample, warm from the sample before.
+#[divan::bench(args = ["articulated", "conventional", "pivot"])]
 fn update(bencher: divan::Bencher, tractor: &str) {
     let vehicle = match tractor {
         "articulated" => tipover_bench::articulated(),
+        "pivot" => tipover_bench::conventional_pivot(),
         _ => tipover_bench::conventional(),
     };
     let trace = samples(&vehicle);

@@ -19,6 +19,11 @@ use crate::support::stability::{EdgeSide, Stability, StabilityError, Support, Su
 use crate::vehicle::stance::Stance;
 use crate::vehicle::{Steering, Vehicle};
 
+/// A warm search (from the last equilibrium of a sequence) whose body turns
+/// by more than this has left the equilibrium it started near, rad: the
+/// answer is sought from level.
+const WARM_TURN_RAD: f64 = 0.1;
+
 /// A vehicle ready to be evaluated many times (a sweep, a monitor).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Evaluator {
@@ -130,10 +135,44 @@ impl Evaluator {
 
     /// Indices and margins under `g`.
     pub fn evaluate(&self, g: DVec3) -> Result<Stability, StabilityError> {
+        self.evaluate_warm(&mut None, g)
+    }
+
+    /// [`Self::evaluate`] from `warm`, the state of the last equilibrium of
+    /// a sequence under a nearby gravity (a monitor's last sample), left at
+    /// this one's: a few Newton iterations where a start from level takes a
+    /// placement. Where the search from there finds none (or there is no
+    /// last), from level ground.
+    pub fn evaluate_warm(
+        &self,
+        warm: &mut Option<State>,
+        g: DVec3,
+    ) -> Result<Stability, StabilityError> {
         if let Some(s) = &self.rigid {
             return s.evaluate(g);
         }
-        let eq = self.core_equilibrium(g)?;
+        if !(g.is_finite() && g.z < 0.0) {
+            return Err(StabilityError::GravityNotIntoGround { normal_m_s2: g.z });
+        }
+        let near = warm.and_then(|mut s| {
+            Solver::new(&self.model, &Flat)
+                .with_limits(WARM_TURN_RAD, 0.1)
+                .solve(&mut s, g)
+                .ok()
+                .map(|eq| (eq, s))
+        });
+        let (eq, state) = match near {
+            Some(found) => found,
+            None => {
+                let mut s = State::REFERENCE;
+                let eq = self.equilibrium_from(&mut s, g).map_err(no_equilibrium)?;
+                (eq, s)
+            }
+        };
+        *warm = Some(state);
+        if self.friction_holds(&eq, g) {
+            return Err(StabilityError::HeldByFriction);
+        }
         self.measures_of(&eq, g)
     }
 

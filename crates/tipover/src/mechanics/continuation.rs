@@ -513,7 +513,16 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
                         && (moved(self.model, &lo.eq, &p.eq) > MOTION_PER_STEP_RAD
                             || jumped(self.model, prev.as_ref(), &lo, &p)) =>
                 {
-                    step *= 0.5;
+                    // Shorter: to what keeps the motion within its bound
+                    // (it grows about linearly with the step), at least by
+                    // half.
+                    let m = moved(self.model, &lo.eq, &p.eq);
+                    let fit = if m > MOTION_PER_STEP_RAD {
+                        0.8 * MOTION_PER_STEP_RAD / m
+                    } else {
+                        0.5
+                    };
+                    step *= fit.clamp(0.1, 0.5);
                 }
                 Ok(p) => {
                     if self.held && self.joint_needs_holding(&p) {

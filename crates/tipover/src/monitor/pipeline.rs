@@ -118,6 +118,9 @@ pub struct Monitor {
     /// A vehicle with a joint, tyre springs or liquid is evaluated on the
     /// statics core (its rigid support would overstate a free joint).
     core: Option<crate::measures::evaluator::Evaluator>,
+    /// The core's last equilibria, warm starts for the next sample: of the
+    /// vertical, of the specific force, of the vertical carried ahead.
+    warm: [Option<crate::mechanics::State>; 3],
     articulation_rad: f64,
     timeline: Timeline,
     attitude: Attitude,
@@ -146,6 +149,7 @@ impl Monitor {
             mount: c.mounting.sensor_to_body(),
             support,
             core,
+            warm: [None; 3],
             articulation_rad: 0.0,
             timeline: Timeline::new(
                 1.0 / c.sample_rate_hz,
@@ -255,11 +259,12 @@ impl Monitor {
     /// The indices under `g` (body frame): on the statics core for a
     /// vehicle with a joint, springs or liquid, the closed form otherwise.
     fn evaluate_support(
-        &self,
+        &mut self,
         g: DVec3,
+        which: Warm,
     ) -> Result<crate::support::stability::Stability, StabilityError> {
         match &self.core {
-            Some(e) => e.evaluate(g),
+            Some(e) => e.evaluate_warm(&mut self.warm[which as usize], g),
             None => self.support.evaluate(g),
         }
     }
@@ -280,6 +285,7 @@ impl Monitor {
                     .map_err(|_| Fault::ArticulationOutOfRange { angle_rad })?;
                 if self.core.is_some() {
                     self.core = core_evaluator(&self.vehicle, Steering::Articulation { angle_rad });
+                    self.warm = [None; 3];
                 }
                 self.articulation_rad = angle_rad;
                 Ok(())
@@ -491,7 +497,7 @@ impl Monitor {
             // side, whatever the (huge, meaningless) index would say.
             overturned = true;
         } else if let Some(u) = up {
-            match self.evaluate_support(-u * STANDARD_GRAVITY_M_S2) {
+            match self.evaluate_support(-u * STANDARD_GRAVITY_M_S2, Warm::Vertical) {
                 Ok(s) => {
                     let r = IndexReading::from_stability(&s);
                     if r.is_finite() {
@@ -505,7 +511,7 @@ impl Monitor {
         }
         let dynamic_index = f_lp
             .filter(|f| f.z > ON_ITS_SIDE_UP_Z * f.length())
-            .and_then(|f| self.evaluate_support(-f).ok())
+            .and_then(|f| self.evaluate_support(-f, Warm::Force).ok())
             .map(|s| IndexReading::from_stability(&s))
             .filter(IndexReading::is_finite);
         let si = match (static_index, dynamic_index) {
@@ -554,10 +560,12 @@ impl Monitor {
     /// carried ahead by the body `rate` over the lead time, from the index
     /// `si_pct` now; `None` when the body hardly tilts or that index stays
     /// above Danger.
-    fn time_to_danger_ahead(&self, up: Option<DVec3>, rate: DVec3, si_pct: f64) -> Option<f64> {
-        let w = &self.config.warning;
+    fn time_to_danger_ahead(&mut self, up: Option<DVec3>, rate: DVec3, si_pct: f64) -> Option<f64> {
+        let w = self.config.warning;
         let ahead = super::predict::up_after(up?, rate, w.lead_s)?;
-        let s = self.evaluate_support(-ahead * STANDARD_GRAVITY_M_S2).ok()?;
+        let s = self
+            .evaluate_support(-ahead * STANDARD_GRAVITY_M_S2, Warm::Ahead)
+            .ok()?;
         let r = IndexReading::from_stability(&s);
         r.is_finite()
             .then(|| {
@@ -604,6 +612,14 @@ impl Monitor {
         };
         Ok((level, reason, recovering.map(|(f, _)| f)))
     }
+}
+
+/// Which of the core's warm starts an evaluation uses.
+#[derive(Clone, Copy)]
+enum Warm {
+    Vertical,
+    Force,
+    Ahead,
 }
 
 /// The statics core's evaluator for a vehicle that needs it (a joint, tyre
