@@ -2,28 +2,34 @@
 //! equilibrium from the statics core on the terrain ([`crate::surface`]),
 //! and the loads and measures from that equilibrium.
 //!
-//! For one rigid body on rigid contacts where the terrain under the tyres'
-//! contact ends is a plane (within [`PLANAR_TOL_M`]) the measures and loads
-//! are the closed forms of the support polygon under the gravity turned
-//! into the plane's frame, exactly as `tilt` and `circle` have them.
-//! Elsewhere the core's equilibrium on the terrain gives them; rigid tyres
-//! are then given the stiff default spring of MODEL section 10 (a rigid
-//! body on four points of uneven ground has no determinate answer).
+//! Where the terrain under the tyres' contact ends is a plane (within
+//! [`PLANAR_TOL_M`]) it is that plane: one rigid body on rigid contacts
+//! has the closed forms of the support polygon under the gravity turned
+//! into the plane's frame, exactly as `tilt` and `circle` have them; any
+//! other vehicle goes through the core on the plane, rigid contacts rigid,
+//! held as the core's plane problems are (its rear axle centre on the
+//! plane's normal through the site). Elsewhere the core's equilibrium on
+//! the terrain gives them, held on the vertical through the site; rigid
+//! tyres are then given the stiff default spring of MODEL section 10 (a
+//! rigid body on four points of uneven ground has no determinate answer):
+//! [`TerrainVehicle::stiff_default_n_m`].
 //!
 //! The vehicle is set down with its rim plane on the plane fitted under
-//! its contact ends and held at the site and heading while it settles
-//! ([`tipover::mechanics::Solver::place`]); so its pose does not depend on
-//! where the search started (a neighbouring cell's equilibrium, a warm
-//! start, or the set-down). Speed enters as the acceleration of the centre
-//! of gravity (centripetal and along the path), which turns the effective
-//! gravity.
+//! its contact ends, moved along the vertical until the highest ground
+//! under an end touches it, and held at the site and heading while it
+//! settles ([`tipover::mechanics::Solver::place`]), or started from a
+//! neighbouring cell's state (a warm start). Speed enters as the
+//! acceleration of the centre of gravity (centripetal and along the path),
+//! which turns the effective gravity.
 
 use glam::{DMat3, DVec2, DVec3};
+use tipover::ground::Ground;
 use tipover::measures::evaluator::{Evaluator, EvaluatorError};
 use tipover::measures::loads::WheelLoads;
 use tipover::mechanics::friction::{joint_held_by_friction, joint_moment_nm};
 use tipover::mechanics::{
-    ContactSpec, Equilibrium, EquilibriumError, Modes, Placement as Hold, Rigidity, Solver, State,
+    ContactSpec, Equilibrium, EquilibriumError, ModeMeasures, Modes, Placement as Hold, Rigidity,
+    Solver, State,
 };
 use tipover::support::loads::rigid_loads;
 use tipover::support::stability::{EdgeSide, StabilityError};
@@ -267,6 +273,147 @@ pub fn place_from(
     (r, reached)
 }
 
+/// Where a placement stands: its site, the plane fitted under the
+/// footprint and its frame, the effective gravity (site frame and the
+/// plane's).
+struct Setting {
+    site: Site,
+    plane: FittedPlane,
+    frame: LocalFrame,
+    g: DVec3,
+    g_local: DVec3,
+}
+
+impl Setting {
+    fn new(dem: &Dem, tv: &TerrainVehicle, p: &Placement) -> Result<Self, PlaceError> {
+        if !p.accel_m_s2.is_finite() {
+            return Err(PlaceError::Gravity);
+        }
+        let (site, plane, frame) = frame_at(dem, tv, p)?;
+        let g = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_M_S2) - p.accel_m_s2;
+        let g_local = frame.to_local(g);
+        if !(g_local.z < 0.0) {
+            return Err(PlaceError::Gravity);
+        }
+        Ok(Self {
+            site,
+            plane,
+            frame,
+            g,
+            g_local,
+        })
+    }
+
+    /// True where the terrain under the footprint is the fitted plane.
+    fn planar(&self) -> bool {
+        self.plane.residual_m <= PLANAR_TOL_M
+    }
+}
+
+/// A placement's equilibrium from the statics core (for a vehicle that is
+/// not one rigid body on rigid contacts on a plane, which has the closed
+/// forms instead).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoreEquilibrium {
+    /// The equilibrium, in the site's frame: x east, y north, z up, m, the
+    /// site at the origin and heights relative to the site's.
+    pub equilibrium: Equilibrium,
+    /// The effective gravity it balances, site frame, m/s^2.
+    pub gravity_m_s2: DVec3,
+    /// How stiff its rigid tyres were: [`Rigidity::Plane`] where the
+    /// terrain under the footprint is a plane (within [`PLANAR_TOL_M`]),
+    /// the stiff default of [`TerrainVehicle::stiff_default_n_m`] elsewhere.
+    pub rigidity: Rigidity,
+}
+
+/// The statics core's equilibrium of the vehicle at `p` on `dem`, from
+/// `warm` (a neighbouring placement's state at the same heading) or, with
+/// `None`, from the vehicle set down with its rim on the fitted plane
+/// (`set_down`); also the state reached. This is what [`place`] measures
+/// wherever the closed forms do not apply.
+pub fn core_equilibrium(
+    dem: &Dem,
+    tv: &TerrainVehicle,
+    p: &Placement,
+    warm: Option<&State>,
+) -> (Result<CoreEquilibrium, PlaceError>, Option<State>) {
+    let mut reached = None;
+    let r = Setting::new(dem, tv, p)
+        .and_then(|at| solve_at(dem, tv, &at, warm, &mut reached).map(|(eq, _)| eq));
+    (r, reached)
+}
+
+/// The core's equilibrium at `at` (on the fitted plane where the terrain
+/// is planar, else on the terrain) and, when asked, its measures.
+fn solve_at(
+    dem: &Dem,
+    tv: &TerrainVehicle,
+    at: &Setting,
+    warm: Option<&State>,
+    reached: &mut Option<State>,
+) -> Result<(CoreEquilibrium, ModeMeasures), PlaceError> {
+    if at.planar() {
+        on_core(tv, &at.plane.ground(), at, warm, reached)
+    } else {
+        on_core(tv, &TerrainGround::new(dem, at.site), at, warm, reached)
+    }
+}
+
+fn on_core<G: Ground>(
+    tv: &TerrainVehicle,
+    ground: &G,
+    at: &Setting,
+    warm: Option<&State>,
+    reached: &mut Option<State>,
+) -> Result<(CoreEquilibrium, ModeMeasures), PlaceError> {
+    let model = tv.evaluator.model();
+    let solver = Solver::new(model, ground);
+    // The rear axle centre held on the plane's normal through its point
+    // at the site, the heading in the plane, where the ground is a plane
+    // (the problem of `tilt` and the evaluator, turned into the plane's
+    // frame); on uneven ground on the vertical through the site, the
+    // heading seen from above (the site is a point of the map).
+    let hold = if ground.plane().is_some() {
+        Hold {
+            site_m: at.frame.origin_m,
+            up: at.frame.axes.z_axis,
+            heading: at.frame.axes.x_axis,
+        }
+    } else {
+        let x = at.frame.axes.x_axis;
+        Hold {
+            site_m: DVec3::ZERO,
+            up: DVec3::Z,
+            heading: DVec3::new(x.x, x.y, 0.0).normalize(),
+        }
+    };
+    let mut state = match warm {
+        Some(s) => *s,
+        None => set_down(tv, ground, &at.frame),
+    };
+    let eq = solver.place(&hold, &mut state, at.g).map_err(|e| match e {
+        EquilibriumError::NoNeighbour { rolls_away, .. } => {
+            PlaceError::NoEquilibrium { rolls_away }
+        }
+        EquilibriumError::Gravity => PlaceError::Gravity,
+        EquilibriumError::OffGround => PlaceError::NoGround,
+    })?;
+    *reached = Some(state);
+    let rigidity = solver.rigidity();
+    if tv.held && held_there(model, ground, rigidity, &eq, at.g) {
+        return Err(PlaceError::HeldByFriction);
+    }
+    let m = Modes::new(model, &eq, at.g).measures();
+    Ok((
+        CoreEquilibrium {
+            equilibrium: eq,
+            gravity_m_s2: at.g,
+            rigidity,
+        },
+        m,
+    ))
+}
+
 fn place_inner(
     dem: &Dem,
     tv: &TerrainVehicle,
@@ -275,27 +422,20 @@ fn place_inner(
     warm: Option<&State>,
     reached: &mut Option<State>,
 ) -> Result<Standing, PlaceError> {
-    if !p.accel_m_s2.is_finite() {
-        return Err(PlaceError::Gravity);
-    }
-    let (site, plane, frame) = frame_at(dem, tv, p)?;
-    let g = DVec3::new(0.0, 0.0, -STANDARD_GRAVITY_M_S2) - p.accel_m_s2;
-    let g_local = frame.to_local(g);
-    if !(g_local.z < 0.0) {
-        return Err(PlaceError::Gravity);
-    }
-    let along = frame.axes.x_axis;
-    let left = frame.axes.y_axis;
+    let at = Setting::new(dem, tv, p)?;
+    let along = at.frame.axes.x_axis;
+    let left = at.frame.axes.y_axis;
     let slope_along_rad = (along.z / along.truncate().length()).atan();
     let cross_slope_rad = (left.z / left.truncate().length()).atan();
-    let slope_rad = plane.gradient.length().atan();
+    let slope_rad = at.plane.gradient.length().atan();
     let ev = &tv.evaluator;
     let model = ev.model();
     let attitude = |r: DMat3| {
         let (x, y, z) = (r.x_axis, r.y_axis, r.z_axis);
         ((y.z).atan2(z.z), (-x.z).clamp(-1.0, 1.0).asin())
     };
-    if ev.rigid_support().is_some() && plane.residual_m <= PLANAR_TOL_M {
+    let g_local = at.g_local;
+    if ev.rigid_support().is_some() && at.planar() {
         // A rigid body on rigid contacts on a plane: the closed forms,
         // under the gravity in the plane's frame.
         let st = ev.evaluate(g_local).map_err(|e| match e {
@@ -306,7 +446,7 @@ fn place_inner(
             StabilityError::GravityNotIntoGround { .. } => PlaceError::Gravity,
             _ => PlaceError::NoMode("lateral or longitudinal"),
         })?;
-        let (roll_rad, pitch_rad) = attitude(frame.axes);
+        let (roll_rad, pitch_rad) = attitude(at.frame.axes);
         let loads = if with_loads {
             rigid_loads(ev.stance(), model.mass_kg(), g_local)
                 .ok()
@@ -328,7 +468,7 @@ fn place_inner(
             slope_along_rad,
             cross_slope_rad,
             slope_rad,
-            roughness_m: plane.residual_m,
+            roughness_m: at.plane.residual_m,
             roll_rad,
             pitch_rad,
             joint_rad: 0.0,
@@ -342,34 +482,8 @@ fn place_inner(
             method: Method::ClosedForm,
         });
     }
-    let ground = TerrainGround::new(dem, site);
-    let solver = Solver::new(model, &ground);
-    let heading = DVec3::new(p.yaw_rad.cos(), p.yaw_rad.sin(), 0.0);
-    let hold = Hold {
-        site_m: DVec3::ZERO,
-        up: DVec3::Z,
-        heading,
-    };
-    let mut state = match warm {
-        Some(s) => *s,
-        None => State::REFERENCE.at(tipover::mechanics::Config {
-            position_m: frame.origin_m,
-            rotation: frame.axes,
-            joint_rad: 0.0,
-        }),
-    };
-    let eq = solver.place(&hold, &mut state, g).map_err(|e| match e {
-        EquilibriumError::NoNeighbour { rolls_away, .. } => {
-            PlaceError::NoEquilibrium { rolls_away }
-        }
-        EquilibriumError::Gravity => PlaceError::Gravity,
-        EquilibriumError::OffGround => PlaceError::NoGround,
-    })?;
-    *reached = Some(state);
-    if tv.held && held_there(model, &ground, &eq, g) {
-        return Err(PlaceError::HeldByFriction);
-    }
-    let m = Modes::new(model, &eq, g).measures();
+    let (core, m) = solve_at(dem, tv, &at, warm, reached)?;
+    let eq = &core.equilibrium;
     let (Some(roll), Some(pitch)) = (m.roll, m.pitch) else {
         return Err(PlaceError::NoMode(if m.roll.is_none() {
             "lateral"
@@ -382,7 +496,7 @@ fn place_inner(
         slope_along_rad,
         cross_slope_rad,
         slope_rad,
-        roughness_m: plane.residual_m,
+        roughness_m: at.plane.residual_m,
         roll_rad,
         pitch_rad,
         joint_rad: eq.joint_rad,
@@ -392,19 +506,44 @@ fn place_inner(
         pitch_margin_rad: m.pitch_margin_rad,
         roll_side: roll.side,
         pitch_side: pitch.side,
-        loads: with_loads.then(|| WheelLoads::of(model, &eq, g)),
+        loads: with_loads.then(|| WheelLoads::of(model, eq, at.g)),
         method: Method::Core,
     })
 }
 
+/// The vehicle set down with its rim on the fitted plane and moved along
+/// the vertical until the highest ground under a contact end just
+/// touches it: no spring starts compressed beyond its static load. On a
+/// plane that is the rim on the plane; on twisted ground the fitted plane
+/// alone would start two diagonal tyres deep in the ground (4 cm under a
+/// rigid tractor on 16 cm of twist) and the core's search does not
+/// recover from that (`tests/all/core_defects.rs`).
+fn set_down<G: Ground>(tv: &TerrainVehicle, ground: &G, frame: &LocalFrame) -> State {
+    let lift = tv
+        .footprint
+        .iter()
+        .filter_map(|q| {
+            let w = frame.origin_m + frame.axes * DVec3::new(q.x, q.y, 0.0);
+            ground.height_m(w.truncate()).map(|h| h - w.z)
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    let lift = if lift.is_finite() { lift } else { 0.0 };
+    State::REFERENCE.at(tipover::mechanics::Config {
+        position_m: frame.origin_m + DVec3::Z * lift,
+        rotation: frame.axes,
+        joint_rad: 0.0,
+    })
+}
+
 /// True when a joint that friction can hold carries a moment at `eq`.
-fn held_there(
+fn held_there<G: Ground>(
     model: &tipover::mechanics::Model,
-    ground: &TerrainGround<'_>,
+    ground: &G,
+    rigidity: Rigidity,
     eq: &Equilibrium,
     g: DVec3,
 ) -> bool {
     let w = model.mass_kg() * g.length();
-    joint_moment_nm(model, ground, Rigidity::Uneven, eq, g)
+    joint_moment_nm(model, ground, rigidity, eq, g)
         .is_some_and(|m| m.abs() > 1e-6 * w * model.length_m())
 }

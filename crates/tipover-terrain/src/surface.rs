@@ -16,7 +16,7 @@
 
 use glam::{DMat3, DVec2, DVec3};
 use tipover::ground::bicubic;
-use tipover::ground::{Ground, Surface};
+use tipover::ground::{Ground, Plane, Surface};
 
 use crate::dem::Dem;
 
@@ -156,6 +156,42 @@ pub fn fit_plane(ground: &TerrainGround<'_>, xy: &[DVec2]) -> Option<FittedPlane
         gradient,
         residual_m,
     })
+}
+
+impl FittedPlane {
+    /// The plane as the whole ground, in the site's frame: for where the
+    /// terrain under a vehicle is this plane (within [`PLANAR_TOL_M`]).
+    /// On it rigid contacts are rigid, as on any plane (MODEL section 10:
+    /// only on uneven ground do they get the stiff default).
+    pub fn ground(&self) -> PlanarGround {
+        PlanarGround {
+            height_m: self.height_m,
+            gradient: self.gradient,
+        }
+    }
+}
+
+/// A plane as a [`Ground`] that says it is one ([`Ground::plane`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanarGround {
+    height_m: f64,
+    gradient: DVec2,
+}
+
+impl Ground for PlanarGround {
+    #[inline]
+    fn surface(&self, xy: DVec2) -> Option<Surface> {
+        Some(Surface::planar(
+            self.height_m + self.gradient.dot(xy),
+            self.gradient,
+        ))
+    }
+    fn plane(&self) -> Option<Plane> {
+        Some(Plane {
+            height_m: self.height_m,
+            gradient: self.gradient,
+        })
+    }
 }
 
 /// The frame on the fitted plane: origin, and the local axes in world.
