@@ -1,8 +1,10 @@
 //! Integration tests of tipover-terrain (one binary).
 
 mod common;
+mod core_defects;
 mod gdal;
 mod hostile;
 mod paths;
 mod placement;
+mod ridge;
 mod riskmap;

@@ -168,81 +168,6 @@ fn the_core_on_a_plane_dem_agrees_with_the_core_under_tilted_gravity() {
     }
 }
 
-/// The vehicle heading east straddling the crest of a roof z = -s |n - n0|,
-/// 0.1 m left of it, on 0.1 m cells with the crest on a grid line. Each
-/// tyre's contact segment rests on its inner end (0.5 m left and 0.3 m
-/// right of the crest), so the body rolls left by atan(s (0.5 - 0.3) / 0.8)
-/// and tips left about the line of the left inner ends, 0.4 m from the
-/// centre of gravity: margin atan(0.4 / 0.8) - atan(s / 4). The front and
-/// rear tipping lines lie across the body: atan(0.6 / 0.8) whatever the
-/// roll. Returns the errors of the roll margin, the pitch margin and the
-/// roll, and the total load over the weight.
-fn on_a_ridge(s: f64) -> (f64, f64, f64, f64) {
-    let (v, c) = equal_tracks();
-    let tv = TerrainVehicle::new(&v, &c).unwrap();
-    let n0 = -2.0; // the crest, on the grid line of row 20
-    let dem = dem_of(41, 41, 0.1, |_, n| -s * (n - n0).abs());
-    let p = Placement {
-        col: 10.0,
-        row: 19.0, // 0.1 m north (left) of the crest
-        yaw_rad: 0.0,
-        accel_m_s2: DVec3::ZERO,
-    };
-    let got = place(&dem, &tv, &p, true).unwrap();
-    assert_eq!(got.method, Method::Core);
-    assert_eq!(got.roll_side, tipover::support::stability::EdgeSide::Left);
-    let roll_margin = (0.4f64 / 0.8).atan() - (s / 4.0).atan();
-    let pitch_margin = (0.6f64 / 0.8).atan();
-    // Negative roll lowers the left side.
-    let roll = -(s / 4.0).atan();
-    let w = v.mass_kg() * tipover::STANDARD_GRAVITY_M_S2;
-    let total: f64 = got.loads.unwrap().normal_n.iter().sum();
-    (
-        got.roll_margin_rad - roll_margin,
-        got.pitch_margin_rad - pitch_margin,
-        got.roll_rad - roll,
-        total / w,
-    )
-}
-
-#[test]
-fn on_a_gentle_ridge_the_core_gives_the_analytic_margins() {
-    let (roll_margin, pitch_margin, roll, _) = on_a_ridge(0.01);
-    assert!(roll_margin.abs() < RIGID_CONTACT_TOL_RAD, "{roll_margin}");
-    assert!(pitch_margin.abs() < RIGID_CONTACT_TOL_RAD, "{pitch_margin}");
-    assert!(roll.abs() < RIGID_CONTACT_TOL_RAD, "{roll}");
-}
-
-/// Known failure of the statics core, not of the terrain. On a 10 % ridge
-/// the loads now carry the weight (1.005 of it: the faces' tilt). Before,
-/// they added up to 1.8 times the weight, when the tyres, gripped where each
-/// first touched as the vehicle was lowered, were pressed against each other
-/// by the settling; placement now relaxes the grips once down and settles
-/// again (`Solver::relaxed`). The roll and the roll margin are still
-/// 5.5e-5 rad (0.003 degree) off the analytic answer, three times the
-/// rigid contacts' 1e-3 degree, cause not found. This test fails when that
-/// is fixed: then set the flag to false.
-const RIDGE_KNOWN_FAILURE: bool = true;
-
-#[test]
-fn on_a_ridge_the_core_gives_the_analytic_margins_and_loads() {
-    let (roll_margin, pitch_margin, roll, load_ratio) = on_a_ridge(0.1);
-    let ok = roll_margin.abs() < RIGID_CONTACT_TOL_RAD
-        && pitch_margin.abs() < RIGID_CONTACT_TOL_RAD
-        && roll.abs() < RIGID_CONTACT_TOL_RAD
-        // The normal loads carry the weight (the slopes tilt them by 5.7
-        // degrees at most: cos = 0.995).
-        && (load_ratio - 1.0).abs() < 0.01;
-    if RIDGE_KNOWN_FAILURE {
-        assert!(
-            !ok,
-            "the ridge now matches the analytic answer: the core's anchoring was fixed; set RIDGE_KNOWN_FAILURE to false"
-        );
-    } else {
-        assert!(ok, "{roll_margin} {pitch_margin} {roll} {load_ratio}");
-    }
-}
-
 #[test]
 fn a_lateral_acceleration_takes_its_angle_off_the_margin() {
     // Level ground, acceleration a to the left (a turn to the left): the
@@ -279,9 +204,13 @@ fn off_the_raster_or_over_nodata_there_is_no_ground() {
         ..at_centre(0.0)
     };
     assert_eq!(place(&dem, &tv, &edge, false), Err(PlaceError::NoGround));
-    // One node missing under the front right tyre (east 6.0, north -5.5).
+    // One node missing (east 6.5, north -5.5) in the 4 x 4 block of nodes
+    // the bicubic surface under the front right tyre uses (the tyre at
+    // east 6.2, in the cell from 6.0 to 6.5, reaches a node either side of
+    // it). Turned round, the vehicle's rear axle is at east 5.0 and its
+    // blocks reach east 6.0 at most: it stands.
     let holed = dem_of(21, 21, 0.5, |e, n| {
-        if (e - 6.0).abs() < 0.1 && (n + 5.5).abs() < 0.1 {
+        if (e - 6.5).abs() < 0.1 && (n + 5.5).abs() < 0.1 {
             f64::NAN
         } else {
             0.0
@@ -360,7 +289,7 @@ fn on_a_geographic_dem_cell_sizes_become_metres_at_the_row() {
 
 /// Turning the terrain and the vehicle together by a quarter turn about
 /// the vertical changes nothing: the grid maps onto itself, so the
-/// bilinear surface, the fitted plane and the core's problem are the same
+/// bicubic surface, the fitted plane and the core's problem are the same
 /// up to rounding. Tyre springs, a wavy hillside: the core on uneven ground.
 #[test]
 fn a_quarter_turn_of_terrain_and_vehicle_together_changes_nothing() {
