@@ -253,9 +253,10 @@ pub fn cell_size(cell_size_m: f64) -> Result<f64, RequestError> {
 
 /// How many cells a block needs around it so that every cell's vehicle
 /// (at all headings) stands on heights inside the block: the footprint's
-/// reach from the rear axle centre, one cell for the bilinear neighbours,
-/// one more for the plane fit's points beyond the contacts.
+/// reach from the rear axle centre, two cells for the bicubic surface's
+/// 4 x 4 block of nodes (a node either side of a point's cell), one more
+/// for the vehicle's motion as it settles and rolls.
 pub fn block_depth(tv: &TerrainVehicle, cell_size_m: f64) -> usize {
     let reach_m = tv.footprint().iter().fold(0.0f64, |a, p| a.max(p.length()));
-    (reach_m / cell_size_m).ceil() as usize + 2
+    (reach_m / cell_size_m).ceil() as usize + 3
 }

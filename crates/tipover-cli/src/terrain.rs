@@ -20,17 +20,18 @@ pub fn load_dem(path: &Path) -> Result<Dem> {
 }
 
 /// The vehicle ready for terrain, with the file named in errors and a
-/// warning on stderr for tyres too stiff for uneven ground.
+/// note on stderr when its rigid tyres get the stiff default on uneven
+/// ground.
 pub fn load_vehicle(path: &Path) -> Result<(VehicleFile, TerrainVehicle)> {
     let file = tipover_app::vehicle::load(path)?;
-    let (tv, warning) = terrain_vehicle(&file).with_context(|| {
+    let (tv, note) = terrain_vehicle(&file).with_context(|| {
         format!(
             "{}: the vehicle cannot be placed on terrain",
             path.display()
         )
     })?;
-    if let Some(w) = warning {
-        eprintln!("warning: {}: {w}", path.display());
+    if let Some(n) = note {
+        eprintln!("note: {}: {n}", path.display());
     }
     Ok((file, tv))
 }

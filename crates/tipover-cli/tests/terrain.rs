@@ -474,16 +474,17 @@ fn the_sample_paths_geojson_opens_in_gdals_vector_reader() {
 /// millimetre, are warned of on terrain (their results on uneven ground
 /// are unreliable); a tyre like a real one is not.
 #[test]
-fn terrain_commands_warn_of_rigid_and_very_stiff_tyres() {
+fn terrain_commands_note_the_stiff_default_of_rigid_tyres() {
     let d = tmp("stiff");
     let dem = plane_asc(&d, "s.asc", 5.0);
     let sprung =
         std::fs::read_to_string(root().join("docs/sample-dem/tractor-on-tyres.toml")).unwrap();
     assert!(sprung.contains("tyre_stiffness_n_m = 200000"));
-    // 950 kg: a quarter of the weight deflects 200 kN/m by 12 mm, 20 MN/m by 0.12 mm.
+    // Very stiff tyres of their own (0.12 mm under a quarter of the 950
+    // kg) are used as they are: no note.
     let stiff = d.join("stiff.toml");
     std::fs::write(&stiff, sprung.replace("200000", "20000000")).unwrap();
-    let warned = |vehicle: &str| {
+    let stderr = |vehicle: &str| {
         let out = d.join("w.tif");
         let o = tipover(&[
             "riskmap",
@@ -497,11 +498,20 @@ fn terrain_commands_warn_of_rigid_and_very_stiff_tyres() {
             "2",
         ]);
         assert!(o.status.success(), "{vehicle}: {}", text(&o.stderr));
-        text(&o.stderr).contains("deflecting less than 0.5 mm")
+        text(&o.stderr)
     };
-    assert!(!warned("docs/sample-dem/tractor-on-tyres.toml"));
-    assert!(warned(stiff.to_str().unwrap()));
-    assert!(warned("vehicles/mazzetto2013-conventional.toml"));
+    assert!(!stderr("docs/sample-dem/tractor-on-tyres.toml").contains("stiff default"));
+    assert!(!stderr(stiff.to_str().unwrap()).contains("stiff default"));
+    // Rigid tyres: the stiffness that deflects each by 1 mm under a
+    // quarter of the weight (MODEL section 10), said with its figure.
+    let rigid = stderr("vehicles/mazzetto2013-conventional.toml");
+    let k = 950.0 * 9.80665 / 4.0 / 1e-3;
+    assert!(
+        rigid.contains("note: vehicles/mazzetto2013-conventional.toml: rigid tyre contacts")
+            && rigid.contains("stiff default spring, 1 mm under the static load")
+            && rigid.contains(&format!("({k:.3e}, {k:.3e}, {k:.3e}, {k:.3e} N/m")),
+        "{rigid}"
+    );
 }
 
 /// Say on the terminal (the harness captures `eprintln!`) that a part of a

@@ -22,7 +22,7 @@ use crate::terrain::{analysed, load_dem, load_vehicle, profile};
 ///
 /// The rear axle centre follows the path, the nose along it; the vehicle
 /// stands straight (no steering) in its equilibrium on the terrain (the
-/// statics core on the DEM, bilinear between cell centres). Speed (from
+/// statics core on the DEM, bicubic between cell centres). Speed (from
 /// the file's speed or time columns, else --speed) adds the centripetal
 /// acceleration of the path's curvature (over points at least 2 m apart)
 /// and the along-path acceleration v dv/ds to the effective gravity.
