@@ -387,18 +387,31 @@ fn on_core<G: Ground>(
             heading: DVec3::new(x.x, x.y, 0.0).normalize(),
         }
     };
-    let mut state = match warm {
-        Some(s) => *s,
-        None => set_down(tv, ground, &at.frame),
-    };
-    let eq = solver.place(&hold, &mut state, at.g).map_err(|e| match e {
-        EquilibriumError::NoNeighbour { rolls_away, .. } => {
-            PlaceError::NoEquilibrium { rolls_away }
+    // A warm start: the neighbour's pose relative to its fitted frame, in
+    // this one's, settled by the tyres alone (one search instead of the
+    // placement's two); where that finds nothing, the cold start.
+    let warmed = warm.and_then(|w| {
+        let mut state = State::REFERENCE.at(at.frame.from_relative(&w.config));
+        solver.solve(&mut state, at.g).ok().map(|eq| (eq, state))
+    });
+    let (eq, state) = match warmed {
+        Some(done) => done,
+        None => {
+            let mut state = set_down(tv, ground, &at.frame);
+            let eq = solver.place(&hold, &mut state, at.g).map_err(|e| match e {
+                EquilibriumError::NoNeighbour { rolls_away, .. } => {
+                    PlaceError::NoEquilibrium { rolls_away }
+                }
+                EquilibriumError::Gravity => PlaceError::Gravity,
+                EquilibriumError::OffGround => PlaceError::NoGround,
+            })?;
+            (eq, state)
         }
-        EquilibriumError::Gravity => PlaceError::Gravity,
-        EquilibriumError::OffGround => PlaceError::NoGround,
-    })?;
-    *reached = Some(state);
+    };
+    // What the next placement starts from: the pose relative to the
+    // fitted frame, the tyres' grips taking hold afresh (a grip's stretch
+    // at one site means nothing at another).
+    *reached = Some(State::REFERENCE.at(at.frame.relative(&state.config)));
     let rigidity = solver.rigidity();
     if tv.held && held_there(model, ground, rigidity, &eq, at.g) {
         return Err(PlaceError::HeldByFriction);

@@ -17,6 +17,7 @@
 use glam::{DMat3, DVec2, DVec3};
 use tipover::ground::bicubic;
 use tipover::ground::{Ground, Plane, Surface};
+use tipover::mechanics::Config;
 
 use crate::dem::Dem;
 
@@ -216,6 +217,26 @@ impl LocalFrame {
         Self {
             origin_m: c.position_m,
             axes: c.rotation,
+        }
+    }
+
+    /// A configuration of the vehicle relative to this frame (its rear
+    /// body's pose in the frame's axes, from the frame's origin).
+    pub fn relative(&self, c: &Config) -> Config {
+        let t = self.axes.transpose();
+        Config {
+            position_m: t * (c.position_m - self.origin_m),
+            rotation: t * c.rotation,
+            joint_rad: c.joint_rad,
+        }
+    }
+
+    /// A configuration relative to this frame ([`Self::relative`]) in world.
+    pub fn from_relative(&self, c: &Config) -> Config {
+        Config {
+            position_m: self.origin_m + self.axes * c.position_m,
+            rotation: self.axes * c.rotation,
+            joint_rad: c.joint_rad,
         }
     }
 

@@ -48,3 +48,67 @@ fn the_core_s_set_down_on_twisted_ground_finds_the_equilibrium() {
     let r = settle(tv.evaluator().model(), &ground, DVec2::X, g);
     assert!(r.is_ok(), "{:?}", r.err());
 }
+
+/// The paraboloid hill of `hill.rs`, its summit on a node: at a cell on
+/// the diagonal through the summit (3 cells east, 3 north of it, slope
+/// 7.3 degrees) the shipped tractor heading north-east, straight down
+/// the fall line, stands on all four tyres, symmetric left to right, and
+/// the core's modes find no lateral tipping mode at all. The convex hull
+/// of the loaded ends (`Modes::hull`) sorts them by their coordinate
+/// along the vehicle: the four ends of an axle have that coordinate equal
+/// but for rounding (8.900244374921e-7 to 8.900244375619e-7 m here, out of
+/// order with their lateral positions), and the monotone chain, which
+/// takes such points as collinear within 1e-12, drops the rear right outer
+/// end: the right side of the hull runs from the rear right inner end to
+/// the front right outer one, and a turn about it presses the dropped end
+/// into the ground, so it is no mode, nor its mirror on the left. The cell
+/// has no answer (`NoMode("lateral")`). On the hill, 5 of 8664 poses, all
+/// heading exactly along a diagonal fall line, go so.
+#[test]
+#[ignore = "core: Modes::hull sorts loaded ends by a coordinate equal but for rounding along an axle; the chain drops a corner and a vehicle straight down a diagonal fall line has no lateral mode (NoMode)"]
+fn a_vehicle_straight_down_a_diagonal_fall_line_has_lateral_modes() {
+    let (v, c) = vehicle("mazzetto2013-conventional.toml");
+    let tv = TerrainVehicle::new(&v, &c).unwrap();
+    let dem = dem_of(21, 21, 90.0, |e, n| {
+        let (x, y) = (e - 900.0, n + 900.0);
+        500.0 - (x * x + y * y) / 6000.0
+    });
+    let p = Placement {
+        col: 13.0,
+        row: 7.0,
+        yaw_rad: std::f64::consts::FRAC_PI_4,
+        accel_m_s2: DVec3::ZERO,
+    };
+    let got = place(&dem, &tv, &p, false);
+    assert!(got.is_ok(), "{:?}", got.err());
+}
+
+/// The tractor on tyres of 200 kN/m (`docs/sample-dem/`) on a flat ground
+/// under the gravity of a plane tilted by 21.0121 degrees, its nose at
+/// -153.2009 degrees from uphill: the evaluator (the core set down level
+/// and settled under that gravity, `Solver::place`) finds no equilibrium,
+/// "the vehicle tips over", where at 21.0 and 21.05 degrees it stands
+/// with margins of 25.5 and 14.4 degrees (lateral and longitudinal), and
+/// `tilt` at that heading has tyre 0 lift at 20.75 degrees and the tip at
+/// 34.79. A cell of the hill of `hill.rs` has that tangent plane.
+#[test]
+#[ignore = "core: the evaluator's settling from level fails at 21.0121 degrees, heading -153.2009, just past a lift (20.75): NoEquilibrium where 21.0 and 21.05 stand at margins 25.5 / 14.4 degrees"]
+fn the_evaluator_settles_just_past_a_lift() {
+    let root = format!("{}/../../docs/sample-dem", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(format!("{root}/tractor-on-tyres.toml")).unwrap();
+    let f = tipover::file::parse_vehicle(&text).unwrap();
+    let ev =
+        tipover::measures::evaluator::Evaluator::new(&f.vehicle, f.vehicle.straight(), &f.contacts)
+            .unwrap();
+    let heading = (-153.2009f64).to_radians();
+    let g = |deg: f64| {
+        tipover::scenarios::tilt::tilted_gravity(ev.stance().longitudinal, heading)(
+            deg.to_radians(),
+        )
+    };
+    for deg in [21.0, 21.05] {
+        assert!(ev.evaluate(g(deg)).is_ok());
+    }
+    let r = ev.evaluate(g(21.0121));
+    assert!(r.is_ok(), "{:?}", r.err());
+}

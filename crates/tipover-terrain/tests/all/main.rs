@@ -3,6 +3,7 @@
 mod common;
 mod core_defects;
 mod gdal;
+mod hill;
 mod hostile;
 mod paths;
 mod placement;
