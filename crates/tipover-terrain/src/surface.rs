@@ -16,7 +16,8 @@
 
 use glam::{DMat3, DVec2, DVec3};
 use tipover::ground::bicubic;
-use tipover::ground::{Ground, Surface};
+use tipover::ground::{Ground, Plane, Surface};
+use tipover::mechanics::Config;
 
 use crate::dem::Dem;
 
@@ -158,6 +159,42 @@ pub fn fit_plane(ground: &TerrainGround<'_>, xy: &[DVec2]) -> Option<FittedPlane
     })
 }
 
+impl FittedPlane {
+    /// The plane as the whole ground, in the site's frame: for where the
+    /// terrain under a vehicle is this plane (within [`PLANAR_TOL_M`]).
+    /// On it rigid contacts are rigid, as on any plane (MODEL section 10:
+    /// only on uneven ground do they get the stiff default).
+    pub fn ground(&self) -> PlanarGround {
+        PlanarGround {
+            height_m: self.height_m,
+            gradient: self.gradient,
+        }
+    }
+}
+
+/// A plane as a [`Ground`] that says it is one ([`Ground::plane`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanarGround {
+    height_m: f64,
+    gradient: DVec2,
+}
+
+impl Ground for PlanarGround {
+    #[inline]
+    fn surface(&self, xy: DVec2) -> Option<Surface> {
+        Some(Surface::planar(
+            self.height_m + self.gradient.dot(xy),
+            self.gradient,
+        ))
+    }
+    fn plane(&self) -> Option<Plane> {
+        Some(Plane {
+            height_m: self.height_m,
+            gradient: self.gradient,
+        })
+    }
+}
+
 /// The frame on the fitted plane: origin, and the local axes in world.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LocalFrame {
@@ -180,6 +217,26 @@ impl LocalFrame {
         Self {
             origin_m: c.position_m,
             axes: c.rotation,
+        }
+    }
+
+    /// A configuration of the vehicle relative to this frame (its rear
+    /// body's pose in the frame's axes, from the frame's origin).
+    pub fn relative(&self, c: &Config) -> Config {
+        let t = self.axes.transpose();
+        Config {
+            position_m: t * (c.position_m - self.origin_m),
+            rotation: t * c.rotation,
+            joint_rad: c.joint_rad,
+        }
+    }
+
+    /// A configuration relative to this frame ([`Self::relative`]) in world.
+    pub fn from_relative(&self, c: &Config) -> Config {
+        Config {
+            position_m: self.origin_m + self.axes * c.position_m,
+            rotation: self.axes * c.rotation,
+            joint_rad: c.joint_rad,
         }
     }
 
