@@ -398,13 +398,15 @@ fn on_core<G: Ground>(
         Some(done) => done,
         None => {
             let mut state = set_down(tv, ground, &at.frame);
-            let eq = solver.place(&hold, &mut state, at.g).map_err(|e| match e {
-                EquilibriumError::NoNeighbour { rolls_away, .. } => {
-                    PlaceError::NoEquilibrium { rolls_away }
-                }
-                EquilibriumError::Gravity => PlaceError::Gravity,
-                EquilibriumError::OffGround => PlaceError::NoGround,
-            })?;
+            let eq = solver
+                .place_touching(&hold, &mut state, at.g)
+                .map_err(|e| match e {
+                    EquilibriumError::NoNeighbour { rolls_away, .. } => {
+                        PlaceError::NoEquilibrium { rolls_away }
+                    }
+                    EquilibriumError::Gravity => PlaceError::Gravity,
+                    EquilibriumError::OffGround => PlaceError::NoGround,
+                })?;
             (eq, state)
         }
     };

@@ -1,6 +1,6 @@
 //! Defects of the statics core (`tipover::mechanics`) found from the
-//! terrain, each a failing test marked ignored with its figures, for the
-//! core's owner: they pass when the core is fixed.
+//! terrain, kept as regression tests: each comment says what the core did
+//! before its fix.
 
 use glam::{DVec2, DVec3};
 use tipover::mechanics::placement::settle;
@@ -21,9 +21,11 @@ use crate::common::{dem_of, vehicle};
 /// lowered onto the ground until its first end touches (what
 /// `placement::place` does) stands there, on three tyres, at a lateral
 /// margin of 12.1 degrees, as its neighbours half a metre either way do
-/// (9.6 to 15.4 degrees).
+/// (9.6 to 15.4 degrees). The terrain lowers the vehicle and lets the
+/// grips take hold where it touches (`Solver::place_touching`); the core's
+/// `settle` still sets the rim on the fitted plane.
 #[test]
-#[ignore = "core: Solver::place from the rim on the fitted plane over 16 cm of twist ends on two diagonal tyres at 4.0 W, then oscillates to its iteration limit: NoNeighbour (a tip) where the tractor stands at 12.1 degrees"]
+#[ignore = "core: settle sets the rim on the plane fitted over 16 cm of twist (two diagonal tyres 4 cm deep) and its grips take hold there: no equilibrium where the tractor lowered onto the ground stands at 12.1 degrees"]
 fn the_core_s_set_down_on_twisted_ground_finds_the_equilibrium() {
     let (v, c) = vehicle("mazzetto2013-conventional.toml");
     let tv = TerrainVehicle::new(&v, &c).unwrap();
@@ -65,7 +67,6 @@ fn the_core_s_set_down_on_twisted_ground_finds_the_equilibrium() {
 /// has no answer (`NoMode("lateral")`). On the hill, 5 of 8664 poses, all
 /// heading exactly along a diagonal fall line, go so.
 #[test]
-#[ignore = "core: Modes::hull sorts loaded ends by a coordinate equal but for rounding along an axle; the chain drops a corner and a vehicle straight down a diagonal fall line has no lateral mode (NoMode)"]
 fn a_vehicle_straight_down_a_diagonal_fall_line_has_lateral_modes() {
     let (v, c) = vehicle("mazzetto2013-conventional.toml");
     let tv = TerrainVehicle::new(&v, &c).unwrap();
@@ -92,7 +93,6 @@ fn a_vehicle_straight_down_a_diagonal_fall_line_has_lateral_modes() {
 /// `tilt` at that heading has tyre 0 lift at 20.75 degrees and the tip at
 /// 34.79. A cell of the hill of `hill.rs` has that tangent plane.
 #[test]
-#[ignore = "core: the evaluator's settling from level fails at 21.0121 degrees, heading -153.2009, just past a lift (20.75): NoEquilibrium where 21.0 and 21.05 stand at margins 25.5 / 14.4 degrees"]
 fn the_evaluator_settles_just_past_a_lift() {
     let root = format!("{}/../../docs/sample-dem", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(format!("{root}/tractor-on-tyres.toml")).unwrap();
@@ -106,9 +106,15 @@ fn the_evaluator_settles_just_past_a_lift() {
             deg.to_radians(),
         )
     };
-    for deg in [21.0, 21.05] {
-        assert!(ev.evaluate(g(deg)).is_ok());
-    }
-    let r = ev.evaluate(g(21.0121));
-    assert!(r.is_ok(), "{:?}", r.err());
+    let margin = |deg: f64| {
+        let s = ev.evaluate(g(deg)).expect("stands");
+        s.roll_margin_rad().min(s.pitch_margin_rad())
+    };
+    let (before, after) = (margin(21.0), margin(21.05));
+    let m = margin(21.0121);
+    // Between its neighbours' margins: the same equilibrium branch.
+    assert!(
+        m <= before.max(after) && m >= before.min(after),
+        "{before} {m} {after}"
+    );
 }

@@ -7,9 +7,8 @@
 //! cells of a projected (UTM-like) DEM, its summit near the middle cell:
 //! the local slope atan(r / R) is 5 degrees 262 m from the summit (2.9
 //! cells) and 15 degrees at 804 m (8.9 cells). The summit is off the grid
-//! by a fraction of a cell, so that no cell's fall line is exactly at one
-//! of the map's headings on a diagonal of the grid (there the core finds
-//! no lateral mode: `core_defects.rs`). The bicubic surface reproduces a
+//! by a fraction of a cell (a fall line exactly along a diagonal of the
+//! grid is `core_defects.rs`'s case). The bicubic surface reproduces a
 //! quadratic exactly, so the ground under the vehicle is the paraboloid
 //! itself, whose tangent plane turns by 1 / R = 3.3e-4 rad a metre: over
 //! the footprint (about a metre from its centre) the plane fitted under it
@@ -20,9 +19,7 @@
 //! cell (24 headings seen from above) on a plane DEM of that slope and
 //! aspect, where the rigid tractor has the closed forms of the support
 //! polygon (`riskmap.rs` has them equal to `tilt`'s) and the one on tyres
-//! the core on the plane. (The evaluator, the core under the tilted
-//! gravity, would do as well but for one of these planes, where it finds
-//! no equilibrium: `core_defects.rs`.)
+//! the core on the plane.
 
 use tipover_terrain::dem::Dem;
 use tipover_terrain::placement::TerrainVehicle;
@@ -180,13 +177,9 @@ fn on_a_smooth_hill_the_rigid_tractor_s_margins_are_the_tangent_planes() {
 }
 
 /// The same tractor on tyres of 200 kN/m: the core on each tangent plane
-/// and on the hill, up to 20 degrees of local slope. On the steeper
-/// corner cell (21.0 degrees) the plane itself has no answer from the
-/// core: its tyre 0 lifts there at some headings (20.75 degrees at -153
-/// degrees from uphill, `tilt`), and the core's settling just past a lift
-/// finds no equilibrium (`core_defects.rs`), though the hill's cell
-/// stands.
+/// and on the hill, every interior cell (to 21 degrees of local slope,
+/// past tyre 0's lift at 20.75 degrees at some headings).
 #[test]
 fn on_a_smooth_hill_the_tractor_on_tyres_has_the_tangent_planes_margins() {
-    on_the_hill("docs/sample-dem/tractor-on-tyres.toml", 20.0);
+    on_the_hill("docs/sample-dem/tractor-on-tyres.toml", 90.0);
 }

@@ -186,17 +186,20 @@ pub fn catmull_rom(t: f64) -> [[f64; 4]; 4] {
 /// the cell, for cells of `cell_m`: height, gradient and curvature.
 pub fn bicubic(h: &[[f64; 4]; 4], fx: f64, fy: f64, cell_m: DVec2) -> Surface {
     let (wx, wy) = (catmull_rom(fx), catmull_rom(fy));
+    // Heights relative to the cell's first node, so that the slopes and
+    // curvatures do not carry the rounding of the altitude.
+    let base = h[1][1];
     // Along x first: each row's value and its derivatives in x.
     let mut r = [[0.0; 4]; 4];
     for (j, row) in h.iter().enumerate() {
         for d in 0..4 {
-            r[d][j] = (0..4).map(|i| wx[d][i] * row[i]).sum();
+            r[d][j] = (0..4).map(|i| wx[d][i] * (row[i] - base)).sum();
         }
     }
     let along_y = |v: &[f64; 4], d: usize| (0..4).map(|j| wy[d][j] * v[j]).sum::<f64>();
     let (ix, iy) = (1.0 / cell_m.x, 1.0 / cell_m.y);
     Surface {
-        height_m: along_y(&r[0], 0),
+        height_m: base + along_y(&r[0], 0),
         gradient: DVec2::new(along_y(&r[1], 0) * ix, along_y(&r[0], 1) * iy),
         curvature: [
             along_y(&r[2], 0) * ix * ix,
@@ -389,8 +392,8 @@ mod tests {
             let g = DVec2::new(0.1 + 0.06 * p.x - 0.02 * p.y, -0.2 - 0.02 * p.x + 0.1 * p.y);
             assert!((s.gradient - g).length() < 1e-12, "{p}");
             let c = [0.06, -0.02, 0.1];
-            for k in 0..3 {
-                assert!((s.curvature[k] - c[k]).abs() < 1e-12, "{p} {k}");
+            for (k, (got, want)) in s.curvature.iter().zip(c).enumerate() {
+                assert!((got - want).abs() < 1e-12, "{p} {k}");
             }
         }
         assert!(f.height_m(DVec2::new(-0.1, 0.0)).is_none());

@@ -496,7 +496,8 @@ mod tests {
         let a = spd();
         let b = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0];
         let (x, tau) = shifted_cholesky_solve(&a, &b, N);
-        assert_eq!(tau, 0.0);
+        // Positive definite: no shift.
+        assert!(tau.abs() <= 0.0, "{tau}");
         let y = lu_solve(&a, &b, N).unwrap();
         for i in 0..N {
             let r: f64 = (0..N).map(|j| a[i][j] * x[j]).sum();

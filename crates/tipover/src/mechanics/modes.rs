@@ -246,60 +246,59 @@ impl<'a> Modes<'a> {
     }
 
     /// The loaded ends' convex hull seen along the support's normal: the
-    /// ends' indices, anticlockwise, and their number.
+    /// ends' indices, anticlockwise, and their number (0 when the ends
+    /// span no area).
+    ///
+    /// Gift wrapping from the end farthest from their centroid (always a
+    /// corner): no sort, so ends that rounding puts a nanometre out of line
+    /// (an axle's four, on a curved ground) cannot reorder the hull. An end
+    /// within rounding of a hull edge is on it and not a corner.
     fn hull(&self) -> ([usize; ENDS], usize) {
-        let u = self.long;
-        let v = self.left;
-        let pt = |k: usize| DVec2::new(self.ends[k].p.dot(u), self.ends[k].p.dot(v));
-        let mut idx = [0usize; ENDS];
-        for (k, x) in idx.iter_mut().enumerate() {
-            *x = k;
-        }
+        let (u, v) = (self.long, self.left);
         let n = self.count;
-        // Insertion sort by (x, y), x equal within rounding of the support's
-        // size (the ends of an axle are on one line across: rounding must
-        // not order them by x): at most eight.
-        let tol = 1e-9 * self.model.length_m;
-        let before = |a: usize, b: usize| {
-            let (p, q) = (pt(a), pt(b));
-            if (p.x - q.x).abs() > tol {
-                p.x < q.x
-            } else {
-                p.y < q.y
-            }
-        };
-        for i in 1..n {
-            let mut j = i;
-            while j > 0 && before(idx[j], idx[j - 1]) {
-                idx.swap(j, j - 1);
-                j -= 1;
-            }
+        let mut pts = [DVec2::ZERO; ENDS];
+        let mut centre = DVec2::ZERO;
+        for (k, p) in pts[..n].iter_mut().enumerate() {
+            *p = DVec2::new(self.ends[k].p.dot(u), self.ends[k].p.dot(v));
+            centre += *p;
         }
-        let turns_left = |o: usize, a: usize, b: usize| {
-            let (po, pa, pb) = (pt(o), pt(a), pt(b));
-            let c = crate::geometry::math::cross(pa - po, pb - po);
-            c > 1e-12 * (pa - po).length() * (pb - po).length()
-        };
-        let mut h = [0usize; 2 * ENDS + 1];
-        let mut k = 0;
-        for &p in &idx[..n] {
-            while k >= 2 && !turns_left(h[k - 2], h[k - 1], p) {
-                k -= 1;
-            }
-            h[k] = p;
-            k += 1;
-        }
-        let lower = k + 1;
-        for &p in idx[..n].iter().rev().skip(1) {
-            while k >= lower && !turns_left(h[k - 2], h[k - 1], p) {
-                k -= 1;
-            }
-            h[k] = p;
-            k += 1;
-        }
-        let len = k.saturating_sub(1);
         let mut out = [0usize; ENDS];
-        out[..len.min(ENDS)].copy_from_slice(&h[..len.min(ENDS)]);
+        if n < 3 {
+            return (out, 0);
+        }
+        centre /= n as f64;
+        let start = (0..n)
+            .max_by(|&a, &b| {
+                let (da, db) = ((pts[a] - centre).length(), (pts[b] - centre).length());
+                da.total_cmp(&db)
+            })
+            .unwrap_or(0);
+        let tol = 1e-9;
+        let mut len = 0;
+        let mut p = start;
+        loop {
+            out[len] = p;
+            len += 1;
+            let mut q = if p == 0 { 1 } else { 0 };
+            for r in 0..n {
+                if r == p || r == q {
+                    continue;
+                }
+                let (a, b) = (pts[q] - pts[p], pts[r] - pts[p]);
+                let c = crate::geometry::math::cross(a, b);
+                let scale = tol * a.length() * b.length();
+                if c < -scale || (c.abs() <= scale && a.dot(b) > 0.0 && b.length() > a.length()) {
+                    q = r;
+                }
+            }
+            if q == start {
+                break;
+            }
+            if len == n {
+                return (out, 0); // no closed wrap: degenerate
+            }
+            p = q;
+        }
         (out, if len >= 3 { len } else { 0 })
     }
 

@@ -39,16 +39,6 @@ use super::linalg::{
 use super::model::{Model, Rigidity, Wheels};
 use crate::ground::Ground;
 
-#[doc(hidden)]
-pub static COUNT_SOLVES: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
-#[doc(hidden)]
-pub static COUNT_ITERS: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
-#[doc(hidden)]
-pub static COUNT_FAILED: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
-#[doc(hidden)]
-pub static COUNT_FAILED_ITERS: core::sync::atomic::AtomicUsize =
-    core::sync::atomic::AtomicUsize::new(0);
-
 /// Where the vehicle is and what holds it: what carries from one solve to
 /// the next.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -175,6 +165,9 @@ pub const FORCE_TOL: f64 = 1e-9;
 /// A search whose force no longer falls and is below this fraction of the
 /// weight has reached rounding: converged.
 const ROUNDING_TOL: f64 = 1e-7;
+/// Steps of the gravity's turn from a placement's down where a placement
+/// from its start finds no equilibrium ([`Solver::place`]).
+const RAMP_STEPS: usize = 8;
 /// Newton iterations before the search gives up.
 const MAX_ITERATIONS: usize = 200;
 /// Times the holding set may change in one search.
@@ -408,15 +401,79 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
 
     /// The vehicle settled at `placement` under `g` from `state`: held
     /// there while it settles, then by its tyres (see the module's notes).
+    /// Where that finds nothing, the same with the gravity turned from the
+    /// placement's down to `g` in steps; `state` is left at the answer, or
+    /// at its start where there is none.
     pub fn place(
         &self,
         placement: &Placement,
         state: &mut State,
         g: DVec3,
     ) -> Result<Equilibrium, EquilibriumError> {
+        self.place_with(placement, state, g, true)
+    }
+
+    /// [`Self::place`] from `state`, a pose where the vehicle just touches
+    /// the ground (lowered onto it): the grips take hold there rather than
+    /// on the plane fitted under the contacts, which on twisted ground has
+    /// two diagonal tyres deep in it.
+    pub fn place_touching(
+        &self,
+        placement: &Placement,
+        state: &mut State,
+        g: DVec3,
+    ) -> Result<Equilibrium, EquilibriumError> {
+        self.place_with(placement, state, g, false)
+    }
+
+    fn place_with(
+        &self,
+        placement: &Placement,
+        state: &mut State,
+        g: DVec3,
+        at_reference: bool,
+    ) -> Result<Equilibrium, EquilibriumError> {
         self.check_gravity(g)?;
+        let start = *state;
+        let direct = self.place_directly(placement, state, g, at_reference);
+        if direct.is_ok() {
+            return direct;
+        }
+        // Where Newton's search from the start finds nothing (a start just
+        // past a wheel's lift, say), the gravity turned in steps from the
+        // placement's down to `g`, each placement from the last one's pose.
+        let down = -placement.up * g.length();
+        let Some(axis) = down.cross(g).try_normalize() else {
+            *state = start;
+            return direct;
+        };
+        let angle = down.angle_between(g);
+        *state = start;
+        let mut last = direct;
+        for k in 1..=RAMP_STEPS {
+            let turn = glam::DQuat::from_axis_angle(axis, angle * k as f64 / RAMP_STEPS as f64);
+            last = self.place_directly(placement, state, turn * down, at_reference);
+            if last.is_err() {
+                *state = start;
+                break;
+            }
+        }
+        last
+    }
+
+    fn place_directly(
+        &self,
+        placement: &Placement,
+        state: &mut State,
+        g: DVec3,
+        at_reference: bool,
+    ) -> Result<Equilibrium, EquilibriumError> {
         self.seat(state, placement, g)?;
-        self.take_hold_at_reference(state, placement, g)?;
+        if at_reference {
+            self.take_hold_at_reference(state, placement, g)?;
+        } else {
+            state.slip_m = [0.0; GRIPS];
+        }
         let start = state.config;
         self.search(state, g, Hold::Placed(placement), &start)?;
         // The tyres take hold where the placement left them: their grips
@@ -547,24 +604,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
         start: &Config,
     ) -> Result<Equilibrium, EquilibriumError> {
         let mut iterations = 0;
-        let r = self.search_inner(state, g, hold, start, &mut iterations);
-        COUNT_SOLVES.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
-        COUNT_ITERS.fetch_add(iterations, core::sync::atomic::Ordering::Relaxed);
-        if r.is_err() {
-            COUNT_FAILED.fetch_add(1, core::sync::atomic::Ordering::Relaxed);
-            COUNT_FAILED_ITERS.fetch_add(iterations, core::sync::atomic::Ordering::Relaxed);
-        }
-        r
-    }
-
-    fn search_inner(
-        &self,
-        state: &mut State,
-        g: DVec3,
-        hold: Hold<'_>,
-        start: &Config,
-        iterations: &mut usize,
-    ) -> Result<Equilibrium, EquilibriumError> {
+        let iterations = &mut iterations;
         for _ in 0..MAX_PASSES {
             let done = self.newton(state, g, hold, start, iterations)?;
             if !self.update_holding(state, &done) {
@@ -928,7 +968,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 Ok(e2) => {
                     let d = given(&step);
                     let merit = e2.energy_j + springs(&d);
-                    let slack = 1e-12 * (merit0.abs() + scale_j);
+                    let slack = 1e-12 * scale_j + 4.0 * f64::EPSILON * merit0.abs();
                     if merit <= merit0 + 1e-4 * t * slope.min(0.0) + slack {
                         state.config = trial;
                         state.slip_m = d;

@@ -159,6 +159,11 @@ fn first_where(reached: impl Fn(f64) -> bool, tip: f64) -> Option<f64> {
 /// the forces shared as the least sum of force^2 / load that holds the
 /// in-plane part of the weight (forces and the moment about the vertical)
 /// under the loaded wheels' conditions; infinite where they cannot.
+/// A tangential unknown of [`friction_demand`]: its column (force x, y and
+/// moment about the vertical), its cost weight, the tyres and directions it
+/// acts at, and how many of them.
+type Column = ([f64; 3], f64, [(usize, DVec2); 2], usize);
+
 fn friction_demand(model: &Model, stance: &Stance, loads: &[f64; 4], g: DVec3) -> f64 {
     let m = model.mass_kg();
     let c = stance.cg_m.truncate();
@@ -166,7 +171,7 @@ fn friction_demand(model: &Model, stance: &Stance, loads: &[f64; 4], g: DVec3) -
     let need = [-m * g.x, -m * g.y, -m * (c.x * g.y - c.y * g.x)];
     // Unknowns: a force along `dir` at tyre `at` (or two, equal, at an
     // open differential's wheels), with its cost weight.
-    let mut cols: Vec<([f64; 3], f64, [(usize, DVec2); 2], usize)> = Vec::new();
+    let mut cols: Vec<Column> = Vec::new();
     let col = |p: DVec2, d: DVec2| [d.x, d.y, p.x * d.y - p.y * d.x];
     for (i, t) in model.tyres.iter().enumerate() {
         if !(loads[i] > 0.0) {

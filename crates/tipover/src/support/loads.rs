@@ -186,8 +186,9 @@ fn solve3(mut m: [[f64; 3]; 3], mut b: [f64; 3]) -> Option<[f64; 3]> {
         }
         for r in c + 1..3 {
             let f = m[r][c] / m[c][c];
-            for k in c..3 {
-                m[r][k] -= f * m[c][k];
+            let pivot = m[c];
+            for (x, p) in m[r][c..].iter_mut().zip(&pivot[c..]) {
+                *x -= f * p;
             }
             b[r] -= f * b[c];
         }
@@ -250,12 +251,12 @@ fn solve(q: &[DVec2; 8], on: &[bool; 8]) -> Option<([f64; 3], [f64; 8])> {
     // tyres bear on both ends, well within double precision.
     let mut m = [[0.0; 3]; 3];
     for (i, b) in inv.iter().enumerate() {
-        for e in 0..2 {
-            for f in 0..2 {
+        for (e, be) in b.iter().enumerate() {
+            for (f, bef) in be.iter().enumerate() {
                 let (re, rf) = (r(2 * i + e), r(2 * i + f));
                 for x in 0..3 {
                     for y in 0..3 {
-                        m[x][y] += b[e][f] * re[x] * rf[y];
+                        m[x][y] += bef * re[x] * rf[y];
                     }
                 }
             }

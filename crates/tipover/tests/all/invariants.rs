@@ -39,8 +39,8 @@ fn cases() -> Vec<(&'static str, Vehicle, ContactSpec)> {
             tyre_contact: [TyreContact::Ends; 2],
             ..bed
         };
-        out.push((name, v.clone(), rigid));
-        out.push((name, v.clone(), bed));
+        out.push((name, v, rigid));
+        out.push((name, v, bed));
         out.push((name, v, ends));
     }
     out
@@ -161,7 +161,7 @@ fn on_uneven_ground_placements_balance_and_do_not_depend_on_the_altitude() {
             );
             assert!(
                 (ma.margin_rad() - mb.margin_rad()).abs() < 0.01f64.to_radians()
-                    || ma.margin_rad() == mb.margin_rad(),
+                    || ma.margin_rad().to_bits() == mb.margin_rad().to_bits(),
                 "{name} {c:?} yaw {k}: margin {} at 0 m, {} at 4000 m; loads {:?} / {:?}; ends {:?} / {:?}; {ma:?} / {mb:?}",
                 ma.margin_rad().to_degrees(),
                 mb.margin_rad().to_degrees(),

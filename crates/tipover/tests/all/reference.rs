@@ -18,10 +18,8 @@ use glam::DVec2;
 /// How a tyre's stiffness lies along its segment.
 #[derive(Clone, Copy, Debug)]
 pub enum Spread {
-    /// Evenly across the segment.
+    /// Evenly across the segment (the only law the references need so far).
     Bed,
-    /// Half at each end.
-    Ends,
 }
 
 /// Samples of the bed across a segment.
@@ -46,10 +44,6 @@ pub fn plane_loads(
     let mut pts = Vec::new();
     for i in 0..4 {
         match spread[i] {
-            Spread::Ends => {
-                pts.push((i, seg[i][0], k[i] / 2.0));
-                pts.push((i, seg[i][1], k[i] / 2.0));
-            }
             Spread::Bed => {
                 for s in 0..BED_SAMPLES {
                     let t = (s as f64 + 0.5) / BED_SAMPLES as f64;
@@ -102,8 +96,9 @@ fn solve3(mut m: [[f64; 3]; 3], mut b: [f64; 3]) -> [f64; 3] {
         b.swap(c, p);
         for r in c + 1..3 {
             let f = m[r][c] / m[c][c];
-            for k in c..3 {
-                m[r][k] -= f * m[c][k];
+            let pivot = m[c];
+            for (x, p) in m[r][c..].iter_mut().zip(&pivot[c..]) {
+                *x -= f * p;
             }
             b[r] -= f * b[c];
         }
