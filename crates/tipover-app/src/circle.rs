@@ -308,7 +308,9 @@ pub struct CirclePoint {
 }
 
 impl CirclePoint {
-    /// Every number of the point finite (those not asked for aside).
+    /// Every number of the point finite (those not asked for aside), but
+    /// for an infinite friction demand: no tyre that can carry the force
+    /// along the heading bears (no friction holds the vehicle; it slides).
     fn is_finite(&self, needs: Needs) -> bool {
         let margins = !needs.margins
             || (self.roll_margin_deg.is_finite() && self.pitch_margin_deg.is_finite());
@@ -321,7 +323,7 @@ impl CirclePoint {
             && self.loads.is_none_or(|l| {
                 l.normal_n.iter().all(|x| x.is_finite())
                     && l.ltr.is_finite()
-                    && l.friction_demand.is_finite()
+                    && l.friction_demand >= 0.0
             })
     }
 }

@@ -40,10 +40,25 @@ pub struct Quantity {
     pub label: String,
     /// Its unit as shown.
     pub unit: &'static str,
-    /// Its value in that unit.
+    /// Its value in that unit; NaN for an index where there is none (the
+    /// vehicle tips over there).
     pub value: f64,
     /// Decimals shown.
     pub decimals: usize,
+}
+
+impl Quantity {
+    /// The value with its decimals (and the unit when `with_unit`), or
+    /// "no index" where there is none.
+    pub fn shown(&self, with_unit: bool) -> String {
+        if self.value.is_nan() {
+            "no index".to_string()
+        } else if with_unit {
+            format!("{:.*} {}", self.decimals, self.value, self.unit)
+        } else {
+            format!("{:.*}", self.decimals, self.value)
+        }
+    }
 }
 
 fn q(label: impl Into<String>, unit: &'static str, value: f64, decimals: usize) -> Quantity {
@@ -275,9 +290,17 @@ pub fn assess(
     for (k, slope) in CURVE_SLOPES_DEG.iter().enumerate().skip(1) {
         let (i, si) = curves.lowest(k);
         let label = format!("lowest SI_roll on the circle, α = {slope:.0}°");
+        let at = curves.phis_rad[i].to_degrees();
         where_.push((
             label.clone(),
-            format!("φ = {:.0}°", curves.phis_rad[i].to_degrees()),
+            if si.is_nan() {
+                format!(
+                    "from φ = {at:.0}°: no static equilibrium (tips over or rolls away), \
+                     or no lateral tipping mode left"
+                )
+            } else {
+                format!("φ = {at:.0}°")
+            },
         ));
         minima.push(q(label, "%", si, 1));
     }

@@ -5,8 +5,8 @@
 
 use glam::DVec2;
 use tipover::publication::paper_index::PaperSetup;
-use tipover::scenarios::circle::CircleSetup;
-use tipover::support::stability::Stability;
+use tipover::scenarios::circle::{CircleError, CircleSetup};
+use tipover::support::stability::{Stability, StabilityError};
 use tipover::vehicle::stance::Stance;
 use tipover::vehicle::Vehicle;
 
@@ -46,20 +46,28 @@ pub struct Grid {
     pub phis_rad: Vec<f64>,
     /// Slopes, rad.
     pub slopes_rad: Vec<f64>,
-    /// SI_roll, percent, `[slope][phi]`.
+    /// SI_roll, percent, `[slope][phi]`; NaN where there is no index (the
+    /// vehicle tips over or rolls away, or stands with no lateral tipping
+    /// mode).
     pub si_roll: Vec<Vec<f64>>,
 }
 
 impl Grid {
-    /// The lowest SI_roll of row `k` and its position's index.
+    /// The lowest SI_roll of row `k` and its position's index (NaN at the
+    /// first position with no index, if there is one).
     pub fn lowest(&self, k: usize) -> (usize, f64) {
+        // No index (NaN: a tip) is below every index.
+        let key = |s: f64| if s.is_nan() { f64::NEG_INFINITY } else { s };
         self.si_roll[k]
             .iter()
             .enumerate()
-            .fold(
-                (0, f64::INFINITY),
-                |b, (i, s)| if *s < b.1 { (i, *s) } else { b },
-            )
+            .fold((0, f64::INFINITY), |b, (i, s)| {
+                if key(*s) < key(b.1) {
+                    (i, *s)
+                } else {
+                    b
+                }
+            })
     }
 }
 
@@ -122,10 +130,28 @@ impl Study {
 
     /// The physical evaluation and the SI_roll of the chosen index.
     pub fn evaluate(&self, slope_rad: f64, phi_rad: f64) -> Result<(Stability, f64), String> {
-        let s = self
-            .physical
-            .evaluate(slope_rad, phi_rad)
-            .map_err(|e| e.to_string())?;
+        match self.evaluate_or_tip(slope_rad, phi_rad)? {
+            Some(found) => Ok(found),
+            None => Err(StabilityError::NoEquilibrium { rolls_away: false }.to_string()),
+        }
+    }
+
+    /// [`Self::evaluate`], `None` where the point has no index: the statics
+    /// core finds no static equilibrium there (it tips over or rolls away),
+    /// or an equilibrium with no tipping mode of a class (on its last
+    /// wheels). A result, not an error.
+    fn evaluate_or_tip(
+        &self,
+        slope_rad: f64,
+        phi_rad: f64,
+    ) -> Result<Option<(Stability, f64)>, String> {
+        let s = match self.physical.evaluate(slope_rad, phi_rad) {
+            Ok(s) => s,
+            Err(CircleError::Stability(
+                StabilityError::NoEquilibrium { .. } | StabilityError::NoEdgeOfClass(_),
+            )) => return Ok(None),
+            Err(e) => return Err(e.to_string()),
+        };
         let si_roll = match &self.paper {
             None => s.si_roll,
             Some(p) => {
@@ -134,7 +160,7 @@ impl Study {
                     .si_roll
             }
         };
-        Ok((s, si_roll))
+        Ok(Some((s, si_roll)))
     }
 
     /// SI_roll on a grid of slopes and positions (degrees); `progress` is
@@ -150,8 +176,8 @@ impl Study {
             let row = phis_deg
                 .iter()
                 .map(|&phi_deg| {
-                    self.evaluate(slope_deg.to_radians(), phi_deg.to_radians())
-                        .map(|(_, si)| si)
+                    self.evaluate_or_tip(slope_deg.to_radians(), phi_deg.to_radians())
+                        .map(|found| found.map_or(f64::NAN, |(_, si)| si))
                         .map_err(|message| PointError {
                             slope_deg,
                             phi_deg,
@@ -209,13 +235,15 @@ impl Study {
             let slope_deg = k as f64 * slope_step_deg;
             let mut lowest = (f64::INFINITY, 0.0);
             for &phi_deg in &phis {
-                let (_, si) = self
-                    .evaluate(slope_deg.to_radians(), phi_deg.to_radians())
+                let si = self
+                    .evaluate_or_tip(slope_deg.to_radians(), phi_deg.to_radians())
                     .map_err(|message| PointError {
                         slope_deg,
                         phi_deg,
                         message,
-                    })?;
+                    })?
+                    // No index (a tip): below every index.
+                    .map_or(f64::NEG_INFINITY, |(_, si)| si);
                 if si < lowest.0 {
                     lowest = (si, phi_deg);
                 }

@@ -810,3 +810,35 @@ fn imu_sim_sizes_have_stated_limits() {
         "{h}"
     );
 }
+
+/// Points past the tractor's limits are rows, not warnings: on 40 degrees
+/// the conventional tractor stands on its front wheels alone at phi 36.7
+/// (rear loads 0), so no braked wheel can hold it along its heading: its
+/// friction demand is infinite ("inf"), and the sweep exits 0 with every
+/// row (it once dropped such points as "not a finite number", exit 2).
+#[test]
+fn circle_points_past_the_limits_are_rows() {
+    let o = tipover(&[
+        "circle",
+        "--vehicle",
+        "vehicles/mazzetto2013-conventional.toml",
+        "--radius",
+        "5",
+        "--slope",
+        "40",
+        "--phi",
+        "30:40:0.1",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).is_empty(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 101);
+    let r = rows.iter().find(|r| r[1] == "36.7").unwrap();
+    assert_eq!(r[col("friction_demand")], "inf");
+    assert_eq!(r[col("load_rl_n")], "0.0");
+    assert_eq!(r[col("load_rr_n")], "0.0");
+}

@@ -313,3 +313,40 @@ fn report_has_every_section_and_compares_two_vehicles() {
     // conventional one's (37.0): the difference is positive and marked better.
     assert!(text.contains("better\">+15.1 °"), "lateral difference");
 }
+
+/// A report is written for every shipped vehicle, however steep its
+/// circle: points where a vehicle tips over or rolls away are results the
+/// page names ("no index", and where it starts), never an error that
+/// stops the report.
+#[test]
+fn every_shipped_vehicle_has_a_report() {
+    let dir = scratch("report-all");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut files: Vec<PathBuf> = ["vehicles", "vehicles/examples"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root.join(d)).unwrap())
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 7, "{files:?}");
+    for f in &files {
+        let out = dir.join(f.file_stem().unwrap()).with_extension("html");
+        let o = tipover(&[
+            "report",
+            "--vehicle",
+            f.to_str().unwrap(),
+            "--output",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}: {}", f.display(), stderr(&o));
+        let (sections, _, text) = report_parts(&out);
+        assert_eq!(sections, ["vehicle", "stability-map", "circle", "minima"]);
+        if f.ends_with("examples/conventional-pivot.toml") {
+            // Its axle on stops: past 30 degrees the circle has points with
+            // no static equilibrium.
+            assert!(text.contains("no index"), "{}", f.display());
+            assert!(text.contains("no static equilibrium"), "{}", f.display());
+        }
+    }
+}

@@ -13,7 +13,8 @@ type EdgeKey = (u8, usize, usize);
 /// `z[j][i]` is the value at `(xs[i], ys[j])`; `xs` and `ys` ascend. Points
 /// on a line are interpolated linearly along the grid edges; each polyline is
 /// open (it ends on the grid's border) or closed (first point repeated last).
-/// A saddle cell is resolved by the mean of its corners. Returns no line when
+/// A saddle cell is resolved by the mean of its corners; a cell with a NaN
+/// corner has no line. Returns no line when
 /// the grid is smaller than 2 x 2 or ragged.
 pub fn contour_lines(xs: &[f64], ys: &[f64], z: &[Vec<f64>], level: f64) -> Vec<Vec<(f64, f64)>> {
     let (nx, ny) = (xs.len(), ys.len());
@@ -32,6 +33,13 @@ pub fn contour_lines(xs: &[f64], ys: &[f64], z: &[Vec<f64>], level: f64) -> Vec<
     let mut segments: Vec<(EdgeKey, EdgeKey)> = Vec::new();
     for j in 0..ny - 1 {
         for i in 0..nx - 1 {
+            // A cell with a value missing (NaN) has no line through it.
+            if [z[j][i], z[j][i + 1], z[j + 1][i + 1], z[j + 1][i]]
+                .iter()
+                .any(|v| v.is_nan())
+            {
+                continue;
+            }
             let corners = [
                 above(i, j),
                 above(i + 1, j),

@@ -128,12 +128,13 @@ impl Figure for PhiCurves {
             .enumerate()
         {
             let colour = SERIES[k % SERIES.len()];
-            chart
-                .draw_series(LineSeries::new(
-                    phis.iter().copied().zip(row.iter().copied()),
-                    colour.stroke_width(3),
-                ))
-                .drawn()?;
+            // Broken where the vehicle tips over (NaN: no equilibrium).
+            let points: Vec<(f64, f64)> = phis.iter().copied().zip(row.iter().copied()).collect();
+            for run in points.split(|p| p.1.is_nan()).filter(|r| !r.is_empty()) {
+                chart
+                    .draw_series(LineSeries::new(run.iter().copied(), colour.stroke_width(3)))
+                    .drawn()?;
+            }
             entries.push((Symbol::Line(colour, 3), format!("α = {slope:.0}°")));
         }
         if !self.published.is_empty() {

@@ -20,8 +20,9 @@ pub struct CircleGrid {
 
 impl CircleGrid {
     /// `si_roll[k][i]` (percent) is the index on slope `slopes_rad[k]` at
-    /// angular position `phis_rad[i]`. Angles ascend strictly; every value is
-    /// finite.
+    /// angular position `phis_rad[i]`, NaN where there is no index (the
+    /// vehicle tips over: drawn as tipped). Angles ascend strictly; every
+    /// other value is finite.
     pub fn new(
         phis_rad: Vec<f64>,
         slopes_rad: Vec<f64>,
@@ -51,7 +52,11 @@ impl CircleGrid {
                 ),
             ));
         }
-        all_finite(WHAT, "SI_roll", si_roll.iter().flatten().copied())?;
+        all_finite(
+            WHAT,
+            "SI_roll",
+            si_roll.iter().flatten().copied().filter(|v| !v.is_nan()),
+        )?;
         Ok(Self {
             phis_rad,
             slopes_rad,

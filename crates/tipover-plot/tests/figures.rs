@@ -202,8 +202,28 @@ fn stability_map_draws_each_vehicle_and_its_minima() {
 
 #[test]
 fn bad_data_is_refused_with_a_reason() {
-    let err = CircleGrid::new(vec![0.0, 1.0], vec![0.0], vec![vec![1.0, f64::NAN]]).unwrap_err();
+    let err =
+        CircleGrid::new(vec![0.0, 1.0], vec![0.0], vec![vec![1.0, f64::INFINITY]]).unwrap_err();
     assert!(err.to_string().contains("not a finite number"), "{err}");
+    // NaN is a point with no index (the vehicle tips over there): drawn.
+    let tips = CircleGrid::new(
+        vec![0.0, 1.0, 2.0],
+        vec![0.0, 0.5],
+        vec![vec![90.0, 50.0, 40.0], vec![20.0, f64::NAN, 5.0]],
+    )
+    .unwrap();
+    let heat = Heatmap::new("x", tips.clone()).unwrap();
+    let curves = PhiCurves::new("x", tips, Vec::new()).unwrap();
+    for svg in [
+        render_svg(&heat, Size::WIDE),
+        render_svg(&curves, Size::WIDE),
+    ] {
+        let svg = svg.unwrap();
+        assert!(
+            !svg.to_lowercase().contains("nan"),
+            "no NaN coordinate in the drawing"
+        );
+    }
     let err = CircleGrid::new(vec![1.0, 0.0], vec![0.0], vec![vec![1.0, 2.0]]).unwrap_err();
     assert!(err.to_string().contains("ascend"), "{err}");
     let err = CircleGrid::new(vec![0.0, 1.0], vec![0.0], vec![vec![1.0]]).unwrap_err();

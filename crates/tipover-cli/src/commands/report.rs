@@ -241,9 +241,7 @@ fn page(vs: &[Assessed], map: &StabilityMap, radius_m: f64) -> Result<String> {
                 v.a.minima
                     .iter()
                     .find(|m| &m.label == label)
-                    .map_or("-".to_string(), |m| {
-                        format!("{:.*} {}", m.decimals, m.value, m.unit)
-                    });
+                    .map_or("-".to_string(), |m| m.shown(true));
             let place =
                 v.a.where_
                     .iter()
@@ -292,18 +290,19 @@ fn page(vs: &[Assessed], map: &StabilityMap, radius_m: f64) -> Result<String> {
                 (true, d) if d < 0.0 => " worse",
                 _ => "",
             };
+            let diff = if d.is_nan() {
+                "-".to_string()
+            } else {
+                format!("{:+.*} {}", qa.decimals, d, qa.unit)
+            };
             let _ = writeln!(
                 h,
-                "<tr><td>{}</td><td class=\"num\">{:.*} {u}</td><td class=\"num\">{:.*} {u}</td>\
-                 <td class=\"num{class}\">{:+.*} {u}</td></tr>",
+                "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>\
+                 <td class=\"num{class}\">{}</td></tr>",
                 esc(&qa.label),
-                qa.decimals,
-                qa.value,
-                qb.decimals,
-                qb.value,
-                qa.decimals,
-                d,
-                u = esc(qa.unit),
+                esc(&qa.shown(true)),
+                esc(&qb.shown(true)),
+                esc(&diff),
             );
         }
         h.push_str("</table>\n</section>\n");
@@ -328,7 +327,7 @@ fn quantity_rows(h: &mut String, vs: &[Assessed], of: impl Fn(&Assessed) -> &Vec
             let cell = of(v)
                 .iter()
                 .find(|q| q.label == label)
-                .map_or("-".to_string(), |q| format!("{:.*}", q.decimals, q.value));
+                .map_or("-".to_string(), |q| q.shown(false));
             let _ = write!(h, "<td class=\"num\">{cell}</td>");
         }
         h.push_str("</tr>\n");

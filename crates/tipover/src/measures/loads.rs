@@ -17,7 +17,9 @@ pub struct WheelLoads {
     /// 0 balanced, +1 or -1 when one side carries everything.
     pub ltr: f64,
     /// The friction coefficient the tyres must supply under their
-    /// tangential conditions (see [`demand`]).
+    /// tangential conditions (see [`demand`]); infinite where the tyres
+    /// that could carry the force along the heading (braked ones, a
+    /// differential's pair) bear nothing: no friction holds the vehicle.
     pub friction_demand: f64,
     /// Which wheels have lifted.
     pub lifted: [bool; 4],
