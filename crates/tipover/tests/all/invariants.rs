@@ -375,3 +375,67 @@ fn bed_and_ends_agree_as_the_tyre_gets_narrow() {
     }
     assert!(last < 0.05f64.to_radians(), "{}", last.to_degrees());
 }
+
+/// Issue 16, defect 1: on a platform turned broadside, the loads of a
+/// tractor on 60 kN/m tyres, every wheel braked, carry the moment of the
+/// weight's part along the deck (m g sin a h: about 970 N m at 10
+/// degrees), as the rigid tractor's do. The rigid loads carry exactly it.
+/// The sprung body sits lower by its tyres' compression (the centre of
+/// gravity at h - c, c their mean compression) and sways downhill on their
+/// roll stiffness K (each tyre k y^2 about the centre line and k w^2 / 12
+/// of its own width), which adds m g h cos a phi: its loads carry between
+/// m g sin a (h - c) and the inverted pendulum's K phi with phi =
+/// m g h sin a / (K - m g h cos a), the body at full height. The defective
+/// core had level ground's loads at 5 and 10 degrees (2 N m of the 970).
+#[test]
+fn sprung_wheel_loads_carry_the_tilt_s_moment() {
+    use tipover::mechanics::Wheels;
+    use tipover::scenarios::platform::{platform_test, step_at};
+    let v = crate::common::shipped("mazzetto2013-conventional.toml");
+    let stance = v.stance_straight();
+    let w = v.mass_kg() * tipover::STANDARD_GRAVITY_M_S2;
+    let h = stance.cg_m.z;
+    let y: Vec<f64> = stance
+        .contacts
+        .iter()
+        .map(|c| 0.5 * (c.a.y + c.b.y) - stance.cg_m.y)
+        .collect();
+    let k = 60_000.0;
+    let roll_k: f64 = stance
+        .contacts
+        .iter()
+        .zip(&y)
+        .map(|(c, y)| k * (y * y + (c.b - c.a).length_squared() / 12.0))
+        .sum();
+    for rigid in [true, false] {
+        let mut c = ContactSpec::defaults(&v);
+        c.rear = Wheels::Braked;
+        c.front = Wheels::Braked;
+        if !rigid {
+            c.stiffness_n_m = [Some(k); 4];
+        }
+        let mut steps = Vec::new();
+        platform_test(&v, &c, FRAC_PI_2, [0.0; 4], None, |s| steps.push(s)).unwrap();
+        for deg in [5.0f64, 10.0] {
+            let a = deg.to_radians();
+            let s = step_at(&steps, a).unwrap();
+            let carried: f64 = (0..4).map(|i| s.loads_n[i] * y[i]).sum::<f64>().abs();
+            let (lo, hi) = if rigid {
+                let m = w * a.sin() * h;
+                (m * (1.0 - 1e-3), m * (1.0 + 1e-3))
+            } else {
+                let c = w * a.cos() / (4.0 * k);
+                let pendulum = w * a.sin() * h * roll_k / (roll_k - w * h * a.cos());
+                (w * a.sin() * (h - c), pendulum)
+            };
+            assert!(
+                carried >= lo && carried <= hi,
+                "rigid {rigid}, {deg} degrees: the loads carry {carried:.1} N m, not within \
+                 [{lo:.1}, {hi:.1}] (loads {:?})",
+                s.loads_n
+            );
+            let total: f64 = s.loads_n.iter().sum();
+            assert!((total / (w * a.cos()) - 1.0).abs() < 1e-3, "{total}");
+        }
+    }
+}
