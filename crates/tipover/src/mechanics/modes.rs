@@ -507,7 +507,13 @@ impl<'a> Modes<'a> {
         let vh = v.normalize();
         let e = (w - vh * w.dot(vh)).try_normalize()?;
         let si = 100.0 * g.dot(v) / g0v;
-        let margin = libm::atan2(-g.dot(vh), g.dot(e.cross(vh)));
+        // In (-pi/2, 3pi/2): a centre of gravity hanging below its axis
+        // (a swing, not a tip) is about pi from tipping either way, and
+        // must not read as past it where atan2 wraps from pi to -pi.
+        let mut margin = libm::atan2(-g.dot(vh), g.dot(e.cross(vh)));
+        if margin < -core::f64::consts::FRAC_PI_2 {
+            margin += core::f64::consts::TAU;
+        }
         // The axis: the line along e nearest the centre of gravity whose
         // turn gives it v (v = w x (cg - a)).
         let wl = w.length_squared().max(1e-300);

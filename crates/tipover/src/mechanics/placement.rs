@@ -101,7 +101,7 @@ pub fn fit_plane<G: Ground + ?Sized>(ground: &G, pts: &[DVec2]) -> Option<(f64, 
         b += r * z;
     }
     let det = a.determinant();
-    if !(det.abs() > 1e-12 * a.x_axis.x.powi(3).max(1e-300)) {
+    if !(det.abs() > 1e-12 * (a.x_axis.x * a.x_axis.x * a.x_axis.x).max(1e-300)) {
         return None;
     }
     let k = a.inverse() * b;

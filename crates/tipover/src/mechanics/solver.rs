@@ -384,8 +384,10 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             .iter()
             .zip(state.slip_m)
             .filter_map(|(gr, s)| {
-                gr.as_ref()
-                    .map(|gr| 0.5 * gr.k * (s + dot(&gr.row, &d)).powi(2))
+                gr.as_ref().map(|gr| {
+                    let x = s + dot(&gr.row, &d);
+                    0.5 * gr.k * x * x
+                })
             })
             .sum();
         Some(e + springs)
@@ -778,13 +780,17 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
             // are the give's artefacts and rounding, the step along it
             // arbitrary): the force is dropped from it and it gets the
             // neutral stiffness. A larger one carries the vehicle off.
+            // Free to roll: every wheel rolling, or no grip along a heading
+            // holds (no braked tyre bears, no differential has both wheels
+            // down: broadside on the downhill wheels alone).
+            let free_rolling = self.free_rolling || lat[4..].iter().all(Option::is_none);
             let unshifted = sym;
-            if self.free_rolling {
+            if free_rolling {
                 drop_neutral(&mut sym, &mut kr, &mut r, k, w, l);
             }
             let rmax = r[..k].iter().fold(0.0f64, |m, x| m.max(x.abs()));
             if rmax < self.tol * w && drift < 1e-12 * l {
-                let stability = stability_of(&unshifted, k, w, l, self.free_rolling);
+                let stability = stability_of(&unshifted, k, w, l, free_rolling);
                 return Ok(Converged {
                     ev,
                     conds,
@@ -802,7 +808,7 @@ impl<'a, G: Ground + ?Sized> Solver<'a, G> {
                 best = (rmax, *iterations);
             } else if *iterations - best.1 > 20 {
                 if rmax < ROUNDING_TOL * w {
-                    let stability = stability_of(&unshifted, k, w, l, self.free_rolling);
+                    let stability = stability_of(&unshifted, k, w, l, free_rolling);
                     return Ok(Converged {
                         ev,
                         conds,

@@ -55,10 +55,16 @@ pub(crate) fn rigid_tilt(
     let tip = exact.map_or(MAX_TILT_RAD, |e| e.angle_rad);
     let loads_at = |a: f64| rigid_loads(stance, mass, path(a)).ok();
     // The lifts, in order, before the tip.
-    let mut lifts: Vec<(f64, usize)> = (0..4)
-        .filter_map(|i| lift_angle(&loads_at, i, tip).map(|a| (a, i)))
-        .collect();
-    lifts.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut lifts = [(f64::INFINITY, 0usize); 4];
+    let mut n_lifts = 0;
+    for i in 0..4 {
+        if let Some(a) = lift_angle(&loads_at, i, tip) {
+            lifts[n_lifts] = (a, i);
+            n_lifts += 1;
+        }
+    }
+    let lifts = &mut lifts[..n_lifts];
+    lifts.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
     let mut out = Overturn::EMPTY;
     let mut loaded = [true; 4];
     let event = |kind, angle_rad, loaded: [bool; 4]| Event {
@@ -83,7 +89,7 @@ pub(crate) fn rigid_tilt(
     let mut end = tip;
     let mut rolled = rolls_away(model, stance, &loaded, path(tip.min(0.1))).then_some(0.0);
     let mut slide_pending = slide;
-    for &(a, i) in &lifts {
+    for &(a, i) in lifts.iter() {
         if rolled.is_some() {
             break;
         }
@@ -171,7 +177,13 @@ fn friction_demand(model: &Model, stance: &Stance, loads: &[f64; 4], g: DVec3) -
     let need = [-m * g.x, -m * g.y, -m * (c.x * g.y - c.y * g.x)];
     // Unknowns: a force along `dir` at tyre `at` (or two, equal, at an
     // open differential's wheels), with its cost weight.
-    let mut cols: Vec<Column> = Vec::new();
+    // At most a sideways and an along column per tyre and a pair per axle.
+    let mut cols = [([0.0; 3], 0.0, [(0, DVec2::ZERO); 2], 0); 10];
+    let mut n_cols = 0;
+    let mut push = |c: Column| {
+        cols[n_cols] = c;
+        n_cols += 1;
+    };
     let col = |p: DVec2, d: DVec2| [d.x, d.y, p.x * d.y - p.y * d.x];
     for (i, t) in model.tyres.iter().enumerate() {
         if !(loads[i] > 0.0) {
@@ -179,10 +191,10 @@ fn friction_demand(model: &Model, stance: &Stance, loads: &[f64; 4], g: DVec3) -
         }
         let p = t.centre_m().truncate();
         let lat = t.lateral.truncate().normalize();
-        cols.push((col(p, lat), 1.0 / loads[i], [(i, lat), (i, DVec2::ZERO)], 1));
+        push((col(p, lat), 1.0 / loads[i], [(i, lat), (i, DVec2::ZERO)], 1));
         if t.wheels == Wheels::Braked {
             let fwd = t.forward.truncate().normalize();
-            cols.push((col(p, fwd), 1.0 / loads[i], [(i, fwd), (i, DVec2::ZERO)], 1));
+            push((col(p, fwd), 1.0 / loads[i], [(i, fwd), (i, DVec2::ZERO)], 1));
         }
     }
     for axle in 0..2 {
@@ -197,7 +209,7 @@ fn friction_demand(model: &Model, stance: &Stance, loads: &[f64; 4], g: DVec3) -
                 col(a.centre_m().truncate(), fa),
                 col(b.centre_m().truncate(), fb),
             );
-            cols.push((
+            push((
                 [ca[0] + cb[0], ca[1] + cb[1], ca[2] + cb[2]],
                 1.0 / loads[l] + 1.0 / loads[r],
                 [(l, fa), (r, fb)],
@@ -206,8 +218,9 @@ fn friction_demand(model: &Model, stance: &Stance, loads: &[f64; 4], g: DVec3) -
         }
     }
     // u = W^-1 A^T (A W^-1 A^T)^-1 need, W the weights.
+    let cols = &cols[..n_cols];
     let mut mm = [[0.0; 3]; 3];
-    for (a, w, _, _) in &cols {
+    for (a, w, _, _) in cols {
         for x in 0..3 {
             for y in 0..3 {
                 mm[x][y] += a[x] * a[y] / w;
@@ -215,12 +228,17 @@ fn friction_demand(model: &Model, stance: &Stance, loads: &[f64; 4], g: DVec3) -
         }
     }
     let mat = glam::DMat3::from_cols_array_2d(&mm);
-    if !(mat.determinant().abs() > 1e-12 * mat.x_axis.x.abs().max(1e-300).powi(3)) {
+    if !(mat.determinant().abs()
+        > 1e-12 * {
+            let s = mat.x_axis.x.abs().max(1e-300);
+            s * s * s
+        })
+    {
         return f64::INFINITY;
     }
     let mu = mat.inverse() * DVec3::from_array(need);
     let mut force = [DVec2::ZERO; 4];
-    for (a, w, at, n) in &cols {
+    for (a, w, at, n) in cols {
         let u = (a[0] * mu.x + a[1] * mu.y + a[2] * mu.z) / w;
         for &(i, d) in &at[..*n] {
             force[i] += d * u;
@@ -238,15 +256,21 @@ fn rolls_away(model: &Model, stance: &Stance, loaded: &[bool; 4], g: DVec3) -> b
     let l = model.length_m();
     // Rows on (vx, vy, w l): a point p moves at (vx - w y, vy + w x).
     let row = |p: DVec2, d: DVec2| [d.x, d.y, (d.y * p.x - d.x * p.y) / l];
-    let mut rows: Vec<[f64; 3]> = Vec::new();
+    // At most a sideways and an along row per tyre and a pair per axle.
+    let mut rows = [[0.0; 3]; 10];
+    let mut n_rows = 0;
+    let mut push = |r: [f64; 3]| {
+        rows[n_rows] = r;
+        n_rows += 1;
+    };
     for (i, t) in model.tyres.iter().enumerate() {
         if !loaded[i] {
             continue;
         }
         let p = t.centre_m().truncate();
-        rows.push(row(p, t.lateral.truncate().normalize()));
+        push(row(p, t.lateral.truncate().normalize()));
         if t.wheels == Wheels::Braked {
-            rows.push(row(p, t.forward.truncate().normalize()));
+            push(row(p, t.forward.truncate().normalize()));
         }
     }
     for axle in 0..2 {
@@ -254,12 +278,12 @@ fn rolls_away(model: &Model, stance: &Stance, loaded: &[bool; 4], g: DVec3) -> b
         if a.wheels == Wheels::Differential && loaded[2 * axle] && loaded[2 * axle + 1] {
             let ra = row(a.centre_m().truncate(), a.forward.truncate().normalize());
             let rb = row(b.centre_m().truncate(), b.forward.truncate().normalize());
-            rows.push([ra[0] + rb[0], ra[1] + rb[1], ra[2] + rb[2]]);
+            push([ra[0] + rb[0], ra[1] + rb[1], ra[2] + rb[2]]);
         }
     }
     // The motions no row resists: the null space of the rows' Gram matrix.
     let mut gram = [[0.0; 7]; 7];
-    for r in &rows {
+    for r in &rows[..n_rows] {
         for a in 0..3 {
             for b in 0..3 {
                 gram[a][b] += r[a] * r[b];
@@ -280,6 +304,6 @@ fn rolls_away(model: &Model, stance: &Stance, loaded: &[bool; 4], g: DVec3) -> b
         let v = vecs[k];
         let w = v[2] / l;
         let at_cg = DVec2::new(v[0] - w * c.y, v[1] + w * c.x);
-        gt.dot(at_cg).abs() > NEUTRAL * g.length() * (v[0].hypot(v[1]) + v[2].abs())
+        gt.dot(at_cg).abs() > NEUTRAL * g.length() * (libm::hypot(v[0], v[1]) + v[2].abs())
     })
 }

@@ -428,3 +428,329 @@ fn the_first_lift_of_an_oscillating_joint_is_where_the_springs_say() {
         &[45.0, 60.0, 90.0, 120.0, 135.0, 150.0, 225.0, 270.0, 315.0],
     );
 }
+
+/// Issue 16, defect 4: a free roll joint between braked axles is held by
+/// friction alone wherever it carries a moment, but nose up and nose down
+/// (headings 0 and 180) it carries none, by symmetry: the friction-free
+/// answer is the rigid one, the tip over the rear or front axle's line at
+/// atan(x / z) of the centre of gravity (here x 0.8243 m ahead of the rear
+/// axle, z 0.3612 m up: 66.34 and 46.13 degrees). At 15 degrees off it
+/// is held by friction, and says so.
+#[test]
+fn a_free_joint_between_braked_axles_has_an_answer_nose_up_and_nose_down() {
+    use tipover::mechanics::OverturnError;
+    use tipover::scenarios::tilt::TiltError;
+    let path = crate::common::workspace().join("vehicles/examples/articulated-oscillating.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    let text = text
+        .replace("stop_deg = 8", "")
+        .replace("[front]\n", "[front]\nwheels = \"braked\"\n")
+        .replace("[rear]\n", "[rear]\nwheels = \"braked\"\n");
+    let f = tipover::file::parse_vehicle(&text).unwrap();
+    let v = f.vehicle;
+    // The centre of gravity from the file's masses, in the rear axle's frame.
+    let masses = [(380.0, 0.0, 0.35), (570.0, 1.2, 0.35), (120.0, 1.65, 0.45)];
+    let m: f64 = masses.iter().map(|x| x.0).sum();
+    let x = masses.iter().map(|x| x.0 * x.1).sum::<f64>() / m;
+    let z = masses.iter().map(|x| x.0 * x.2).sum::<f64>() / m;
+    for (heading, want) in [(0.0f64, (x / z).atan()), (180.0, ((1.2 - x) / z).atan())] {
+        let o = tilt(&v, &f.contacts, heading.to_radians(), None)
+            .unwrap_or_else(|e| panic!("heading {heading}: {e}"));
+        let tip = o.overturn.tip.expect("it tips").angle_rad;
+        assert!(
+            (tip - want).abs() < 1e-3f64.to_radians(),
+            "heading {heading}: tip {} against {}",
+            tip.to_degrees(),
+            want.to_degrees()
+        );
+    }
+    let held = tilt(&v, &f.contacts, 15f64.to_radians(), None);
+    assert!(
+        matches!(
+            held,
+            Err(TiltError::Overturn(OverturnError::HeldByFriction))
+        ),
+        "{held:?}"
+    );
+}
+
+/// The null space of the rows `a` (each 7 long), by Gaussian elimination
+/// with full pivoting, rank at 1e-9 of the largest entry.
+fn null_space(mut a: Vec<[f64; 7]>) -> Vec<[f64; 7]> {
+    let scale = a
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, x| m.max(x.abs()))
+        .max(1e-300);
+    let mut cols: Vec<usize> = (0..7).collect();
+    let mut rank = 0;
+    for r in 0..a.len().min(7) {
+        let mut best = (0.0, r, r);
+        for (i, row) in a.iter().enumerate().skip(r) {
+            for j in r..7 {
+                if row[cols[j]].abs() > best.0 {
+                    best = (row[cols[j]].abs(), i, j);
+                }
+            }
+        }
+        if best.0 <= 1e-9 * scale {
+            break;
+        }
+        a.swap(r, best.1);
+        cols.swap(r, best.2);
+        let pivot = a[r];
+        for (i, row) in a.iter_mut().enumerate() {
+            if i != r {
+                let f = row[cols[r]] / pivot[cols[r]];
+                for (x, p) in row.iter_mut().zip(&pivot) {
+                    *x -= f * p;
+                }
+            }
+        }
+        rank += 1;
+    }
+    (rank..7)
+        .map(|free| {
+            let mut x = [0.0; 7];
+            x[cols[free]] = 1.0;
+            for r in 0..rank {
+                x[cols[r]] = -a[r][cols[free]] / a[r][cols[r]];
+            }
+            x
+        })
+        .collect()
+}
+
+/// The free oscillating joint (the shipped articulated tractor with its
+/// stop removed, differentials, rigid contacts): the tilt (rad) at which
+/// first-order statics, written here by brute force apart from the core's
+/// modes, first finds an admissible motion that lowers the centre of
+/// gravity, at each of `headings` (rad from uphill). On a rigid plane the
+/// vehicle lies flat until then. A motion
+/// is the rear half's twist and the joint's rate (7 numbers). Some set of
+/// the eight tyre ends stays on the ground: no normal velocity, no sliding
+/// sideways, and an axle whose two tyres both stay has its wheels' rolling
+/// equal and opposite (the differential). Every other end lifts. Each set
+/// whose motions are a single line is a candidate, and each candidate's
+/// gravity power is linear in the gravity: its tip is where that power
+/// changes sign from the level one.
+fn first_order_tips(headings: &[f64]) -> Vec<f64> {
+    // The file's geometry in the rear axle's frame (x forward, y left):
+    // the joint's point and axis, the masses (body, kg, position), the
+    // tyres (body, centre) with their ends 0.1 m either side.
+    let joint = DVec3::new(0.6, 0.0, 0.30);
+    let masses = [
+        (0usize, 380.0, DVec3::new(0.0, 0.0, 0.35)),
+        (1, 570.0, DVec3::new(1.2, 0.0, 0.35)),
+        (1, 120.0, DVec3::new(1.65, 0.0, 0.45)),
+    ];
+    let tyres = [
+        (0usize, DVec3::new(0.0, 0.35, 0.0)),
+        (0, DVec3::new(0.0, -0.35, 0.0)),
+        (1, DVec3::new(1.2, 0.35, 0.0)),
+        (1, DVec3::new(1.2, -0.35, 0.0)),
+    ];
+    let ends: Vec<(usize, usize, DVec3)> = (0..8)
+        .map(|k| {
+            let (body, c) = tyres[k / 2];
+            let dy = if k % 2 == 0 { 0.1 } else { -0.1 };
+            (k / 2, body, c + DVec3::new(0.0, dy, 0.0))
+        })
+        .collect();
+    // The velocity of a point of `body` at `p` along `d`, as a row in the
+    // motion (v0, w0, qdot): d . (v0 + w0 x p + qdot x_hat x (p - J)).
+    let row = |body: usize, p: DVec3, d: DVec3| -> [f64; 7] {
+        let w = p.cross(d); // d . (w0 x p) = w0 . (p x d)
+        let q = if body == 1 {
+            d.dot(DVec3::X.cross(p - joint))
+        } else {
+            0.0
+        };
+        [d.x, d.y, d.z, w.x, w.y, w.z, q]
+    };
+    let dot7 = |a: &[f64; 7], b: &[f64; 7]| (0..7).map(|i| a[i] * b[i]).sum::<f64>();
+    // The candidates: the extreme motions of the admissible ones. Each end
+    // stays (no normal velocity, no sliding sideways), touches (no normal
+    // velocity, free to slide: the limit of a lift) or lifts; an axle whose
+    // two tyres both stay has its wheels' rolling equal and opposite. A
+    // candidate is an assignment whose motions form a single line, taken
+    // in the sense that lifts the lifting ends.
+    let mut modes: Vec<[f64; 7]> = Vec::new();
+    for code in 0..3usize.pow(8) {
+        let state = |k: usize| (code / 3usize.pow(k as u32)) % 3; // 0 lifts, 1 stays, 2 touches
+        let mut rows = Vec::new();
+        for (k, &(_, body, p)) in ends.iter().enumerate() {
+            if state(k) != 0 {
+                rows.push(row(body, p, DVec3::Z));
+            }
+            if state(k) == 1 {
+                rows.push(row(body, p, DVec3::Y));
+            }
+        }
+        if rows.len() < 6 {
+            continue; // at least a 2-dimensional family
+        }
+        for axle in 0..2 {
+            let bearing = |t: usize| state(2 * t) == 1 || state(2 * t + 1) == 1;
+            let (l, r) = (2 * axle, 2 * axle + 1);
+            if bearing(l) && bearing(r) {
+                let (a, b) = (
+                    row(tyres[l].0, tyres[l].1, DVec3::X),
+                    row(tyres[r].0, tyres[r].1, DVec3::X),
+                );
+                rows.push(core::array::from_fn(|i| a[i] + b[i]));
+            }
+        }
+        let null = null_space(rows);
+        if null.len() != 1 {
+            continue;
+        }
+        let d = null[0];
+        let lifts: Vec<f64> = ends
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| state(*k) == 0)
+            .map(|(_, &(_, body, p))| dot7(&row(body, p, DVec3::Z), &d))
+            .collect();
+        let scale = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        for sign in [1.0, -1.0] {
+            if lifts.iter().all(|v| sign * v > -1e-9 * scale)
+                && lifts.iter().any(|v| sign * v > 1e-9 * scale)
+            {
+                modes.push(d.map(|x| x * sign));
+            }
+        }
+    }
+    assert!(modes.len() >= 4, "{}", modes.len());
+    headings
+        .iter()
+        .map(|&heading| {
+            let g = tilted_gravity(glam::DVec2::X, heading);
+            // Gravity's power in a motion: the sum of m g . v over the masses.
+            let power = |d: &[f64; 7], a: f64| -> f64 {
+                let gv = g(a);
+                masses
+                    .iter()
+                    .map(|&(b, m, c)| m * dot7(&row(b, c, gv), d))
+                    .sum()
+            };
+            modes
+                .iter()
+                .map(|d| {
+                    assert!(
+                        power(d, 0.0) < 0.0,
+                        "a lifting motion raises the centre of gravity on level ground"
+                    );
+                    let (mut lo, mut hi) = (0.0f64, f64::NAN);
+                    for step in 1..=8900 {
+                        let a = (step as f64 / 100.0).to_radians();
+                        if power(d, a) >= 0.0 {
+                            hi = a;
+                            break;
+                        }
+                        lo = a;
+                    }
+                    if hi.is_nan() {
+                        return f64::INFINITY;
+                    }
+                    for _ in 0..60 {
+                        let m = 0.5 * (lo + hi);
+                        if power(d, m) < 0.0 {
+                            lo = m;
+                        } else {
+                            hi = m;
+                        }
+                    }
+                    0.5 * (lo + hi)
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect()
+}
+
+/// The shipped articulated tractor with its roll joint's stop removed.
+fn free_oscillating() -> tipover::file::VehicleFile {
+    let path = crate::common::workspace().join("vehicles/examples/articulated-oscillating.toml");
+    let text = std::fs::read_to_string(path)
+        .unwrap()
+        .replace("stop_deg = 8", "");
+    tipover::file::parse_vehicle(&text).unwrap()
+}
+
+/// Issue 16, defect 4, where the answer is certain: nose up and down the
+/// free joint carries no moment (the tip over an axle's line, the closed
+/// form of the first-order statics), and broadside it is no weaker than
+/// the rigid vehicle's side edge, atan(0.45 / 0.3612) = 51.25 degrees (a
+/// free joint only adds motions), and as strong as the first-order statics
+/// (51.09). Broadside the core had it tip at 45.8: once both uphill tyres
+/// had lifted no grip held along the heading, the rolling along it was
+/// neutral and the search failed, read as a tip.
+#[test]
+fn a_free_oscillating_joint_tips_where_the_first_order_statics_says_nose_up_down_and_broadside() {
+    let f = free_oscillating();
+    let headings: Vec<f64> = [0.0f64, 90.0, 180.0, 270.0]
+        .iter()
+        .map(|d| d.to_radians())
+        .collect();
+    let want = first_order_tips(&headings);
+    let side_edge = (0.45f64 / 0.3612).atan();
+    for (h, want) in headings.iter().zip(want) {
+        let o = tilt(&f.vehicle, &f.contacts, *h, None).unwrap();
+        let tip = o.overturn.tip.expect("it tips").angle_rad;
+        assert!(
+            (tip - want).abs() < 0.01f64.to_radians(),
+            "heading {}: tip {} against {}",
+            h.to_degrees(),
+            tip.to_degrees(),
+            want.to_degrees()
+        );
+        let broadside = (h.sin().abs() - 1.0).abs() < 1e-12;
+        assert!(
+            !broadside || tip < side_edge + 1e-4,
+            "heading {}: {}",
+            h.to_degrees(),
+            tip.to_degrees()
+        );
+    }
+}
+
+/// Known mismatch: at the other headings the core and the first-order
+/// statics differ by up to 0.75 degree (2026-12-23):
+///
+/// | heading | 15 | 30 | 45 | 60 | 75 | 105 | 120 | 135 | 150 | 165 |
+/// |---|---|---|---|---|---|---|---|---|---|---|
+/// | core | 57.39 | 52.17 | 48.92 | 47.79 | 48.61 | 45.34 | 41.22 | 39.34 | 39.48 | 41.39 |
+/// | first order | 57.70 | 51.94 | 48.63 | 47.44 | 48.23 | 44.59 | 40.59 | 38.88 | 39.14 | 41.41 |
+///
+/// The mirror headings match these. This test does not decide which is
+/// right. The first-order statics takes the onset of a motion for the
+/// tip, ignores second-order (geometric) stiffness, and lets a lifting
+/// tyre slide freely. The core follows the equilibrium past that onset,
+/// and its tyres share the sideways force in proportion to their loads,
+/// so a tyre lifts before the tip. The review's exact solution, which we
+/// do not have, put the core 1.4 to 2.4 degrees low at 150 to 210 (before
+/// the second generation).
+#[test]
+#[ignore = "known mismatch with the first-order statics at headings off the axes: see the comment"]
+fn a_free_oscillating_joint_tips_where_the_first_order_statics_says_everywhere() {
+    let f = free_oscillating();
+    let headings: Vec<f64> = (0..24).map(|k| (15.0 * k as f64).to_radians()).collect();
+    let want = first_order_tips(&headings);
+    let mut worst: f64 = 0.0;
+    for (h, want) in headings.iter().zip(want) {
+        let o = tilt(&f.vehicle, &f.contacts, *h, None).unwrap();
+        let tip = o.overturn.tip.expect("it tips").angle_rad;
+        eprintln!(
+            "heading {:5.1}: tip {:.3}, first order {:.3}",
+            h.to_degrees(),
+            tip.to_degrees(),
+            want.to_degrees()
+        );
+        worst = worst.max((tip - want).abs());
+    }
+    assert!(
+        worst < 0.02f64.to_radians(),
+        "worst {:.3} degree",
+        worst.to_degrees()
+    );
+}
