@@ -9,3 +9,4 @@ mod paths;
 mod placement;
 mod ridge;
 mod riskmap;
+mod slope_rank;
