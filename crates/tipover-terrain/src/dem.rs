@@ -489,6 +489,20 @@ impl Dem {
             h
         };
         let mut rel_m = [[0.0; 4]; 4];
+        if i >= 1 && j >= 1 && i + 2 <= last_c && j + 2 <= last_r {
+            // The block inside the raster: its rows straight from memory.
+            let (i0, j0) = (i as usize - 1, j as usize - 1);
+            for (b, row) in rel_m.iter_mut().enumerate() {
+                let start = (j0 + b) * self.cols + i0;
+                for (v, &h) in row.iter_mut().zip(&self.rel_m[start..start + 4]) {
+                    *v = h as f64 - rel_site;
+                }
+            }
+            if !rel_m.iter().flatten().all(|h| h.is_finite()) {
+                return None;
+            }
+            return Some(CubicCell { rel_m, fx, fy });
+        }
         for (b, row) in rel_m.iter_mut().enumerate() {
             for (a, v) in row.iter_mut().enumerate() {
                 let h = node(i + a as i64 - 1, j + b as i64 - 1);

@@ -15,7 +15,7 @@
 //! reported.
 
 use glam::{DMat3, DVec2, DVec3};
-use tipover::ground::bicubic;
+use tipover::ground::{bicubic, bicubic_height};
 use tipover::ground::{Ground, Plane, Surface};
 use tipover::mechanics::Config;
 
@@ -81,6 +81,18 @@ impl Site {
             DVec2::new(self.m_per_col, self.m_per_row),
         ))
     }
+
+    /// The height alone of [`Self::surface`], m.
+    pub fn height_m(&self, dem: &Dem, xy: DVec2) -> Option<f64> {
+        let c = dem.cubic_near(
+            self.cell.0,
+            self.cell.1,
+            self.frac.0 + xy.x / self.m_per_col,
+            self.frac.1 + xy.y / self.m_per_row,
+            self.rel_site,
+        )?;
+        Some(bicubic_height(&c.rel_m, c.fx, c.fy))
+    }
 }
 
 /// The DEM around a site as a [`Ground`].
@@ -101,6 +113,9 @@ impl Ground for TerrainGround<'_> {
     #[inline]
     fn surface(&self, xy: DVec2) -> Option<Surface> {
         self.site.surface(self.dem, xy)
+    }
+    fn height_m(&self, xy: DVec2) -> Option<f64> {
+        self.site.height_m(self.dem, xy)
     }
 }
 

@@ -15,8 +15,8 @@ mod surfaces;
 
 pub use plane::{GroundError, GroundPlane};
 pub use surfaces::{
-    bicubic, catmull_rom, Flat, HeightField, HeightFieldError, Obstacle, ObstacleShape, Platform,
-    PlatformError,
+    bicubic, bicubic_height, catmull_rom, Flat, HeightField, HeightFieldError, Obstacle,
+    ObstacleShape, Platform, PlatformError,
 };
 
 use glam::{DVec2, DVec3};
@@ -92,6 +92,9 @@ pub trait Ground {
 impl<G: Ground + ?Sized> Ground for &G {
     fn surface(&self, xy: DVec2) -> Option<Surface> {
         (**self).surface(xy)
+    }
+    fn height_m(&self, xy: DVec2) -> Option<f64> {
+        (**self).height_m(xy)
     }
     fn plane(&self) -> Option<Plane> {
         (**self).plane()

@@ -215,6 +215,28 @@ pub fn bicubic(h: &[[f64; 4]; 4], fx: f64, fy: f64, cell_m: DVec2) -> Surface {
     }
 }
 
+/// The height alone of [`bicubic`]'s surface (a fifth of its work).
+pub fn bicubic_height(h: &[[f64; 4]; 4], fx: f64, fy: f64) -> f64 {
+    // The weights of the values alone (catmull_rom's first row).
+    let weights = |t: f64| {
+        let (t2, t3) = (t * t, t * t * t);
+        [
+            0.5 * (-t + 2.0 * t2 - t3),
+            0.5 * (2.0 - 5.0 * t2 + 3.0 * t3),
+            0.5 * (t + 4.0 * t2 - 3.0 * t3),
+            0.5 * (-t2 + t3),
+        ]
+    };
+    let (wx, wy) = (weights(fx), weights(fy));
+    let base = h[1][1];
+    let mut z = 0.0;
+    for (row, w) in h.iter().zip(wy) {
+        let r: f64 = row.iter().zip(wx).map(|(v, a)| a * (v - base)).sum();
+        z += w * r;
+    }
+    base + z
+}
+
 impl<'a> HeightField<'a> {
     /// A field of `nx` by `ny` nodes.
     pub fn new(
@@ -288,6 +310,16 @@ impl Ground for HeightField<'_> {
             }
         }
         Some(bicubic(&h, fx, fy, self.cell_m))
+    }
+    fn height_m(&self, xy: DVec2) -> Option<f64> {
+        let (i, j, fx, fy) = self.locate(xy)?;
+        let mut h = [[0.0; 4]; 4];
+        for (b, row) in h.iter_mut().enumerate() {
+            for (a, v) in row.iter_mut().enumerate() {
+                *v = self.node(i as isize + a as isize - 1, j as isize + b as isize - 1);
+            }
+        }
+        Some(bicubic_height(&h, fx, fy))
     }
 }
 
@@ -452,6 +484,24 @@ mod tests {
         assert_eq!(p.height_m(DVec2::new(1.2, 0.3)), Some(0.03));
         assert_eq!(p.height_m(DVec2::new(1.2, -0.3)), Some(0.04));
         assert!(Platform::new(DVec2::ZERO, DVec2::X, [2.0, 0.0, 0.0, 0.0]).is_err());
+    }
+
+    #[test]
+    fn the_height_alone_is_the_surface_s() {
+        let h = [
+            [0.3, 1.2, -0.4, 2.0],
+            [4000.1, 4000.7, 3999.2, 4001.0],
+            [-1.0, 0.0, 1.0, 2.5],
+            [0.2, 0.1, 0.9, -0.6],
+        ];
+        for (fx, fy) in [(0.0, 0.0), (0.3, 0.8), (1.0, 0.5), (0.77, 0.01)] {
+            let full = bicubic(&h, fx, fy, DVec2::new(2.0, 3.0)).height_m;
+            let alone = bicubic_height(&h, fx, fy);
+            assert!(
+                (full - alone).abs() <= 1e-12 * full.abs().max(1.0),
+                "{fx} {fy}"
+            );
+        }
     }
 
     #[test]
