@@ -13,7 +13,9 @@ use std::io::Cursor;
 use libfuzzer_sys::fuzz_target;
 use tipover_terrain::asc::{self, Prj};
 use tipover_terrain::dem::Dem;
+use tipover::ground::Ground;
 use tipover_terrain::geotiff::{self, ReadOptions};
+use tipover_terrain::surface::{Site, TerrainGround};
 
 /// At most 4 M cells (16 MB of heights): the readers' own checks decide
 /// below that; the default limit would only make slow inputs.
@@ -35,8 +37,14 @@ fn check(dem: &Dem) {
         let shade = tipover_terrain::hillshade(dem, c, r);
         assert!((0.0..=1.0).contains(&shade));
     }
-    if let Some((z, dc, dr)) = dem.bilinear(0.5, 0.5) {
-        assert!(z.is_finite() && dc.is_finite() && dr.is_finite());
+    // The bicubic surface between the first nodes, as a placement reads it.
+    if let Some(site) = Site::new(dem, 0.5, 0.5) {
+        let ground = TerrainGround::new(dem, site);
+        if let Some(s) = ground.surface(tipover::DVec2::new(0.1, -0.1)) {
+            assert!(s.height_m.is_finite() && s.gradient.is_finite());
+            let h = ground.height_m(tipover::DVec2::new(0.1, -0.1)).expect("a height");
+            assert!((h - s.height_m).abs() <= 1e-9 * (1.0 + h.abs()), "{h} {}", s.height_m);
+        }
     }
     let _ = dem.scale_note();
 }

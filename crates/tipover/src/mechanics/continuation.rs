@@ -349,7 +349,10 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
 
     fn value(&self, w: Watch, p: &Point) -> f64 {
         match w {
-            Watch::Load(i) => p.eq.radial_n[i],
+            // The deeper end's compression: it reaches zero where the tyre
+            // lifts, at a rate (unlike the load, whose tail is quadratic),
+            // so that the secant converges in a few steps.
+            Watch::Load(i) => p.eq.compression_m[i][0].max(p.eq.compression_m[i][1]),
             Watch::Stop => {
                 let stop = self
                     .model
@@ -413,6 +416,7 @@ impl<'a, G: Ground + ?Sized, P: TiltPath> Follow<'a, G, P> {
                 Some(t) if t <= lo.a + margin && t > lo.a => lo.a + margin,
                 _ => mid,
             };
+
             match self.step(&lo, t) {
                 Ok(p) if !self.reached(w, &p) => {
                     prev = Some(lo);
