@@ -121,6 +121,35 @@ pub fn critical_rows(table: &CriticalTable, loaded: &Loaded) -> Vec<CriticalRow>
     rows
 }
 
+/// The scenario's flags, the same for `tipover dynamic` and `tipover plot
+/// dynamic`.
+#[derive(Debug, clap::Args)]
+pub struct ScenarioArgs {
+    /// Slope, degrees, from -60 to 60 (positive: the ground rises to the
+    /// vehicle's left); roll: 0; tilt-ramp: the final slope (default 45).
+    #[arg(long, allow_negative_numbers = true)]
+    pub slope: Option<f64>,
+    /// Speed along the contour, m/s, from 0.1 to 20 (bump only; default 4).
+    #[arg(long)]
+    pub speed: Option<f64>,
+    /// The drop's depth or the bump's height, m, from 0 to 5 (drop and bump).
+    #[arg(long)]
+    pub height: Option<f64>,
+    /// The side of the drop or bump.
+    #[arg(long, value_enum, default_value_t = SideArg::Left)]
+    pub side: SideArg,
+    /// Horizon, s, at most 600 (tilt-ramp: the ramp's duration, default 1
+    /// degree a second); default the scenario's (roll 4 s, drop 4.5 s, bump
+    /// 0.5 + 1.8 / V + 3 s), extended by up to 4 s while the roll exceeds
+    /// 25 degrees.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Integration step, s, from 1e-6 to 0.01; checked against the
+    /// vehicle's stiffest rate (refused beyond RK4's stability).
+    #[arg(long, default_value_t = 5e-4)]
+    pub dt: f64,
+}
+
 /// Figures of a run (`tipover plot dynamic`): roll, joint angle and LTR
 /// against time (`-dynamic-response`) and the wheel loads against time
 /// (`-dynamic-loads`); with --critical-slope, critical heights of the drop
@@ -134,24 +163,8 @@ pub struct PlotArgs {
     /// The scenario.
     #[arg(long, value_enum)]
     pub scenario: Scenario,
-    /// Slope, degrees (as for `tipover dynamic`).
-    #[arg(long, allow_negative_numbers = true)]
-    pub slope: Option<f64>,
-    /// Speed, m/s (bump).
-    #[arg(long)]
-    pub speed: Option<f64>,
-    /// The drop's depth or the bump's height, m.
-    #[arg(long)]
-    pub height: Option<f64>,
-    /// The side of the drop or bump.
-    #[arg(long, value_enum, default_value_t = SideArg::Left)]
-    pub side: SideArg,
-    /// Horizon, s.
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// Integration step, s.
-    #[arg(long, default_value_t = 5e-4)]
-    pub dt: f64,
+    #[command(flatten)]
+    pub motion: ScenarioArgs,
     /// Slopes of the critical-height figure, degrees: START:END:STEP or one
     /// value (drop or bump); none: no such figure.
     #[arg(long, allow_negative_numbers = true)]
@@ -206,8 +219,8 @@ pub fn plot(a: &PlotArgs) -> Result<Vec<PathBuf>> {
             a.scenario.kind(),
             s,
             a.critical_speed.as_ref(),
-            a.side.side(),
-            a.dt,
+            a.motion.side.side(),
+            a.motion.dt,
         )?),
         None if a.critical_speed.is_some() => bail!("--critical-speed needs --critical-slope"),
         None => None,
@@ -215,12 +228,12 @@ pub fn plot(a: &PlotArgs) -> Result<Vec<PathBuf>> {
     let (_, loaded) = load(&a.vehicle)?;
     let mut request = DynamicRequest::new(
         a.scenario.kind(),
-        a.slope,
-        a.speed,
-        a.height,
-        a.side.side(),
-        a.duration,
-        a.dt,
+        a.motion.slope,
+        a.motion.speed,
+        a.motion.height,
+        a.motion.side.side(),
+        a.motion.duration,
+        a.motion.dt,
         None,
         None,
         &loaded.model,

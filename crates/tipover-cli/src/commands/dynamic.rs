@@ -14,7 +14,9 @@ use tipover_app::dynamic::{
 };
 
 use crate::args::refused;
-use crate::dynamics::{critical_rows, critical_table, load, run_error, Scenario, SideArg};
+use crate::dynamics::{
+    critical_rows, critical_table, load, run_error, Scenario, ScenarioArgs, SideArg,
+};
 use crate::output::{self, num, round, Format};
 use crate::progress::Progress;
 use crate::range::Sweep;
@@ -68,29 +70,8 @@ pub struct RunArgs {
     /// The scenario.
     #[arg(long, value_enum, required = true)]
     pub scenario: Option<Scenario>,
-    /// Slope, degrees, from -60 to 60 (positive: the ground rises to the
-    /// vehicle's left); roll: 0; tilt-ramp: the final slope (default 45).
-    #[arg(long, allow_negative_numbers = true)]
-    pub slope: Option<f64>,
-    /// Speed along the contour, m/s, from 0.1 to 20 (bump only; default 4).
-    #[arg(long)]
-    pub speed: Option<f64>,
-    /// The drop's depth or the bump's height, m, from 0 to 5 (drop and bump).
-    #[arg(long)]
-    pub height: Option<f64>,
-    /// The side of the drop or bump.
-    #[arg(long, value_enum, default_value_t = SideArg::Left)]
-    pub side: SideArg,
-    /// Horizon, s, at most 600 (tilt-ramp: the ramp's duration, default 1
-    /// degree a second); default the scenario's (roll 4 s, drop 4.5 s, bump
-    /// 0.5 + 1.8 / V + 3 s), extended by up to 4 s while the roll exceeds
-    /// 25 degrees.
-    #[arg(long)]
-    pub duration: Option<f64>,
-    /// Integration step, s, from 1e-6 to 0.01; checked against the
-    /// vehicle's stiffest rate (refused beyond RK4's stability).
-    #[arg(long, default_value_t = 5e-4)]
-    pub dt: f64,
+    #[command(flatten)]
+    pub motion: ScenarioArgs,
     /// Samples a second of the time series and of the IMU, at most 100000
     /// and at most one a step; default 1000, or one a step when fewer.
     #[arg(long)]
@@ -157,12 +138,12 @@ fn request(a: &RunArgs, loaded: &Loaded) -> Result<DynamicRequest> {
     let scenario = a.scenario.expect("clap requires --scenario");
     DynamicRequest::new(
         scenario.kind(),
-        a.slope,
-        a.speed,
-        a.height,
-        a.side.side(),
-        a.duration,
-        a.dt,
+        a.motion.slope,
+        a.motion.speed,
+        a.motion.height,
+        a.motion.side.side(),
+        a.motion.duration,
+        a.motion.dt,
         a.rate_hz,
         a.imu_at.as_deref(),
         &loaded.model,
