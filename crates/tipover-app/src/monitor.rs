@@ -237,9 +237,8 @@ pub const FAULT_NAMES: [&str; 16] = [
     "out_of_range",
     "no_vertical",
 ];
-/// Reasons, by code: the causes of a level, the states of the data, then
-/// each fault (a faulty sample's reason is its fault), as [`FAULT_NAMES`].
-pub const REASON_NAMES: [&str; 24] = [
+/// The causes of a level and the states of the data, the first reasons.
+const CAUSE_NAMES: [&str; 8] = [
     "above_thresholds",
     "below_caution",
     "below_danger",
@@ -248,23 +247,30 @@ pub const REASON_NAMES: [&str; 24] = [
     "overturned",
     "recovering",
     "duplicate",
-    "not_finite_time",
-    "not_finite_accelerometer",
-    "not_finite_gyroscope",
-    "not_finite_speed",
-    "not_finite_articulation",
-    "not_finite_steering",
-    "saturated_accelerometer",
-    "saturated_gyroscope",
-    "saturated",
-    "gap",
-    "time_backwards",
-    "articulation_out_of_range",
-    "speed_out_of_range",
-    "steering_out_of_range",
-    "out_of_range",
-    "no_vertical",
 ];
+/// Reasons, by code: the causes of a level, the states of the data, then
+/// each fault (a faulty sample's reason is its fault), as [`FAULT_NAMES`].
+pub const REASON_NAMES: [&str; 24] = join(CAUSE_NAMES, FAULT_NAMES);
+
+/// `a` then `b`, in a constant.
+const fn join<const A: usize, const B: usize, const C: usize>(
+    a: [&'static str; A],
+    b: [&'static str; B],
+) -> [&'static str; C] {
+    assert!(A + B == C);
+    let mut out = [""; C];
+    let mut i = 0;
+    while i < A {
+        out[i] = a[i];
+        i += 1;
+    }
+    let mut j = 0;
+    while j < B {
+        out[A + j] = b[j];
+        j += 1;
+    }
+    out
+}
 /// What is degraded, by code.
 pub const DEGRADED_NAMES: [&str; 2] = ["accelerometer_saturated", "turn_without_speed"];
 
