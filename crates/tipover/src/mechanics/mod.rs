@@ -9,9 +9,10 @@
 //!   each a contact segment on its radial spring, with its axle's
 //!   tangential condition.
 //! - [`tyre_law`]: the tyre's radial law, `bed` or `ends`, in closed form.
-//! - [`energy`]: the potential energy and its exact derivatives.
-//! - [`constraints`]: the tangential conditions and the stops as rows on
-//!   the velocities, their reactions and the reactions' stiffness.
+//! - `energy`: the potential energy and its exact derivatives.
+//! - `constraints`: the tyres' grips (stiff springs where a tyre took
+//!   hold: sideways, along a braked wheel, a differential's pair) and the
+//!   rows of a stop, a held joint and a placement.
 //! - [`solver`]: the equilibrium, by Newton's method in the motions the
 //!   conditions allow.
 //! - [`modes`]: the tipping modes of an equilibrium and their measures.

@@ -7,7 +7,7 @@
 //! downhill.
 //!
 //! For a single rigid body on rigid contacts on a level plane everything has
-//! a closed form ([`super::rigid_tilt`]): the loads, the lifts, the tip
+//! a closed form (`rigid_tilt`): the loads, the lifts, the tip
 //! where the projection of the centre of gravity reaches an edge of the
 //! support polygon. The continuation finds the same tip (a test holds them
 //! together); the closed form is what is reported.
@@ -90,7 +90,7 @@ impl TiltStep {
 /// The vehicle standing straight on `ground`, the plane tilted at
 /// `heading_from_uphill_rad`; `friction` gives the sliding event.
 /// `on_step` sees each step. A single rigid body on rigid contacts on a
-/// level plane has closed forms for all of it ([`super::rigid_tilt`]);
+/// level plane has closed forms for all of it (`rigid_tilt`);
 /// anything else is followed by the statics core's continuation.
 pub fn tilt_on<G: Ground + ?Sized>(
     vehicle: &Vehicle,
