@@ -76,9 +76,7 @@ fn row(sweep: &CircleSweep<'_>, i: usize, needs: Needs, out: RowOut<'_>) -> (Fai
             support.fill(codes::support(
                 tipover::support::stability::SupportPhase::Rigid,
             ));
-            roll_part.fill(codes::part(
-                tipover::support::stability::RollPart::Whole,
-            ));
+            roll_part.fill(codes::part(tipover::support::stability::RollPart::Whole));
             ok.fill(true);
             return (Vec::new(), 0);
         }

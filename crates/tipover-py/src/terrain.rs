@@ -97,7 +97,14 @@ pub(crate) fn riskmap_block<'py>(
         (0..rows * cols)
             .into_par_iter()
             .map(|k| {
-                let c = evaluate_cell(&dem, &tv, k % cols, k / cols, &options, &mut Warm::new(&options));
+                let c = evaluate_cell(
+                    &dem,
+                    &tv,
+                    k % cols,
+                    k / cols,
+                    &options,
+                    &mut Warm::new(&options),
+                );
                 [
                     (c.margin_rad as f64).to_degrees(),
                     (c.yaw_rad as f64).to_degrees(),
