@@ -173,8 +173,8 @@ pub(crate) fn riskmap_band<'py>(
 /// One band of the risk map of a `dask.array` of heights (rows, columns;
 /// row 0 north; m; NaN nodata; square cells of `cell_size` m), computed
 /// block by block with `dask.array.map_overlap`, each block with
-/// [`riskmap_depth`] cells of its neighbours around it (NaN beyond the
-/// edges). Lazy: call `.compute()`, on a `dask.distributed` cluster if one
+/// [`riskmap_depth`] cells of its neighbours around it (nothing beyond
+/// the raster's edges, where the surface extends as on the whole map). Lazy: call `.compute()`, on a `dask.distributed` cluster if one
 /// is running. The result equals `riskmap_block` on the whole array, bit for
 /// bit.
 #[pyfunction]
@@ -215,7 +215,9 @@ pub(crate) fn riskmap_dask<'py>(
     let dtype = if band == "status" { "int8" } else { "float64" };
     let mkw = PyDict::new(py);
     mkw.set_item("depth", depth)?;
-    mkw.set_item("boundary", f64::NAN)?;
+    // No padding beyond the raster: an edge block ends where the raster
+    // does, whose surface extends past it as the whole map's does.
+    mkw.set_item("boundary", "none")?;
     mkw.set_item("trim", true)?;
     mkw.set_item("dtype", np.getattr(dtype)?)?;
     let heights = da.call_method1("asarray", (heights,))?;
