@@ -21,7 +21,7 @@ const EXACT_PLANE_TOL_RAD: f64 = 1e-7;
 /// by up to some times more: loads agree to 1e-5 of the weight.
 const LOAD_TOL: f64 = 1e-5;
 /// Rigid contacts are penalty springs: angles within about 1e-3 degree of
-/// the rigid limit (ARCHITECTURE.md, "Contacts").
+/// the rigid limit (docs/MODEL.md, section 10).
 const RIGID_CONTACT_TOL_RAD: f64 = 1e-3 * std::f64::consts::PI / 180.0;
 
 /// The world yaw (seen from above) of a vehicle whose nose is at
@@ -399,15 +399,12 @@ fn mirrored_terrain_mirrors_a_symmetric_tractor() {
 
 /// On the sample hillside (`docs/sample-dem/`) the sprung tractor stands at
 /// these poses, with margins close to the mean of the eight neighbouring
-/// cells' at the same heading. Before the set-down was started again where
-/// its search stalls (`placement::settle`) the core stalled at each of
-/// these (Newton rocking a tyre on and off the edge of its segment): they
-/// were dots of "cannot stand" on a map that stands.
+/// cells' at the same heading. The first-generation core stalled at each
+/// of these (Newton rocking a tyre on and off the edge of its segment):
+/// they were dots of "cannot stand" on a map that stands.
 ///
-/// Close is within 1 degree. The terrain is smooth, but the margins jitter
-/// from cell to cell by up to 0.3 degree here (a tyre bearing on its edge
-/// or lying flat moves its load by up to half its width: ARCHITECTURE.md,
-/// known problems of the core on uneven ground); a pose that settled
+/// Close is within 1 degree: the 2 m cells' relief changes from cell to
+/// cell under a vehicle of about that size, and a pose that settled
 /// elsewhere (another stance, a tyre lifted) is degrees off.
 const NEIGHBOURS_TOL_RAD: f64 = 1.0 * std::f64::consts::PI / 180.0;
 
