@@ -2,22 +2,12 @@
 //! agreement of `check lateral` with `tipover platform`, errors naming the
 //! field and the procedure, and the report page.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn tipover(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tipover"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
+mod common;
+use common::{root, tipover};
 
 fn json(o: &Output) -> Value {
     assert!(

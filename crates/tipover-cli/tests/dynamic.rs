@@ -3,23 +3,9 @@
 //! `tipover monitor`, the errors naming their flags.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn tipover(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tipover"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8(b.to_vec()).unwrap()
-}
+mod common;
+use common::{text, tipover};
 
 const V: &str = "vehicles/examples/conventional-pivot-dynamic.toml";
 

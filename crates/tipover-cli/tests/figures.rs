@@ -4,15 +4,9 @@
 //! and a message rather than a panic.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn tipover(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tipover"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .output()
-        .unwrap()
-}
+mod common;
+use common::{stderr, tipover};
 
 /// An empty folder of its own for each test.
 fn scratch(name: &str) -> PathBuf {
@@ -49,10 +43,6 @@ fn svg_counts(path: &Path) -> (usize, usize) {
         .filter(|n| n.has_tag_name("polygon"))
         .count();
     (curves, polygons)
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 #[test]

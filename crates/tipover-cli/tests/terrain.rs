@@ -2,23 +2,10 @@
 //! here (ESRI ASCII grids) and, with GDAL, GeoTIFFs read back by gdalinfo.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn tipover(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_tipover"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap()
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8(b.to_vec()).unwrap()
-}
+mod common;
+use common::{root, text, tipover};
 
 fn tmp(tag: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("tipover-cli-terrain-{tag}-{}", std::process::id()));

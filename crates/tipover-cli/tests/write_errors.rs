@@ -3,12 +3,10 @@
 //! every command that writes results, as riskmap did for its GeoTIFF.
 
 use std::fs::OpenOptions;
-use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::root;
 
 /// `tipover args`, its standard output to /dev/full.
 fn to_full_stdout(args: &[&str], stdin: Option<Vec<u8>>) -> Output {
