@@ -67,13 +67,7 @@ impl Site {
     /// to the site's.
     #[inline]
     pub fn surface(&self, dem: &Dem, xy: DVec2) -> Option<Surface> {
-        let c = dem.cubic_near(
-            self.cell.0,
-            self.cell.1,
-            self.frac.0 + xy.x / self.m_per_col,
-            self.frac.1 + xy.y / self.m_per_row,
-            self.rel_site,
-        )?;
+        let c = self.cell_at(dem, xy)?;
         Some(bicubic(
             &c.rel_m,
             c.fx,
@@ -84,14 +78,19 @@ impl Site {
 
     /// The height alone of [`Self::surface`], m.
     pub fn height_m(&self, dem: &Dem, xy: DVec2) -> Option<f64> {
-        let c = dem.cubic_near(
+        let c = self.cell_at(dem, xy)?;
+        Some(bicubic_height(&c.rel_m, c.fx, c.fy))
+    }
+
+    /// The 4 x 4 nodes around `xy` and its place in their middle cell.
+    fn cell_at(&self, dem: &Dem, xy: DVec2) -> Option<crate::dem::CubicCell> {
+        dem.cubic_near(
             self.cell.0,
             self.cell.1,
             self.frac.0 + xy.x / self.m_per_col,
             self.frac.1 + xy.y / self.m_per_row,
             self.rel_site,
-        )?;
-        Some(bicubic_height(&c.rel_m, c.fx, c.fy))
+        )
     }
 }
 
